@@ -1,0 +1,32 @@
+cmake_minimum_required(VERSION 3.25)
+project(wetcloth VERSION 0.1.0 LANGUAGES CXX)
+
+# wetcloth: a CPU tile rasterizer for the rain-wet cloth material (Kwon, Kim, Lee).
+# Dependencies point one way: apps -> engine -> material.
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+# Where the read-only shared material (bench scene, assets, peer) lives; tests that need it
+# take it from here and fail loudly (never skip) when it is missing.
+set(WETCLOTH_SHARED_DIR "${CMAKE_SOURCE_DIR}/../shared" CACHE PATH "Folder holding bench/, assets/, peers/")
+get_filename_component(WETCLOTH_SHARED_DIR "${WETCLOTH_SHARED_DIR}" ABSOLUTE)
+
+option(WETCLOTH_BUILD_TESTS "Build the Catch2 test suite" ON)
+
+include(cmake/Dependencies.cmake)
+include(cmake/Warnings.cmake)
+
+add_subdirectory(material)
+add_subdirectory(engine)
+add_subdirectory(apps)
+add_subdirectory(perf)
+if(WETCLOTH_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,4 @@
+# material/: the porting unit. Depends on GLM-level maths only (and, for SIMD kernels, Highway).
+file(GLOB WETCLOTH_MATERIAL_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+add_library(wetcloth_material STATIC ${WETCLOTH_MATERIAL_SOURCES})
+target_link_libraries(wetcloth_material PUBLIC wetcloth_options glm::glm)

@@ -1,0 +1,58 @@
+// Batch shading kernels: the interface the pipeline calls with structure-of-arrays batches of
+// visible pixels. Scalar references here; SIMD versions replace the insides, not the interface.
+#pragma once
+
+#include "material/wet_mask.h"
+#include "material/wet_params.h"
+
+#include <glm/vec3.hpp>
+
+#include <cstddef>
+
+namespace wc {
+
+inline constexpr int kMaxDirectionalLights = 8;
+
+// The spec's "analytic" lighting: directional lights (irradiance E, unit direction to the
+// light) plus constant ambient radiance L_a applied to the diffuse term only.
+struct AnalyticLighting {
+    int light_count = 0;
+    glm::vec3 to_light[kMaxDirectionalLights];
+    glm::vec3 irradiance[kMaxDirectionalLights];
+    glm::vec3 ambient_radiance{0.0f};
+};
+
+// Inputs for n points, structure of arrays. Normals and view vectors need not be unit length.
+struct ShadeInputs {
+    size_t count = 0;
+    const float *u = nullptr, *v = nullptr;                 // TEXCOORD_0 (mask uv)
+    const float *px = nullptr, *py = nullptr, *pz = nullptr; // object-space p (noise domain)
+    const float *nx = nullptr, *ny = nullptr, *nz = nullptr; // world-space normal
+    const float *vx = nullptr, *vy = nullptr, *vz = nullptr; // world-space vector to the viewer
+    const float *br = nullptr, *bg = nullptr, *bb = nullptr; // base colour B, linear
+};
+
+// Outputs: linear outgoing radiance L_o (before exposure); mask may be null (M per point).
+struct ShadeOutputs {
+    float *r = nullptr, *g = nullptr, *b = nullptr;
+    float* mask = nullptr;
+};
+
+// Material of a point that is not wet: the same BRDF with its glTF roughness and S = 0.5.
+struct DryParams {
+    float roughness = 1.0f;
+    float specular = 0.5f;
+    float k_d = 1.0f;
+    float k_s = 1.0f;
+};
+
+// Wet cloth, analytic mode: D (2.1), w_P(t) (2.2), M, C, R, S and the BRDF (2.3):
+// L_o = sum_lights f(l, v) E max(n.l, 0) + L_a C.
+void shade_wet_batch(const WetParams& params, const WetFrame& frame, const AnalyticLighting& lighting,
+                     const ShadeInputs& in, const ShadeOutputs& out);
+
+// Dry material, analytic mode: same lighting with C = B, R = roughness, S = specular.
+void shade_dry_batch(const DryParams& params, const AnalyticLighting& lighting, const ShadeInputs& in,
+                     const ShadeOutputs& out);
+
+}  // namespace wc

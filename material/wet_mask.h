@@ -1,0 +1,42 @@
+// The rainprint mask and its animation: paper sections 2.1 and 2.2, spec 2.1 and 2.2.
+#pragma once
+
+#include "material/wet_params.h"
+
+#include <glm/vec2.hpp>
+#include <glm/vec3.hpp>
+
+#include <cstdint>
+
+namespace wc {
+
+// Per-frame constants of the moving term n01(F_a (p + s t)): the offset F_a s t is formed in
+// double and split into an integer lattice part (mod 256) and a float fraction, so neither
+// drift nor blockiness appears as t grows (spec "Large coordinates").
+struct WetFrame {
+    float time = 0.0f;           // t, as the float that enters w = (t + moving) - static
+    int32_t offset_i[3] = {0, 0, 0};
+    float offset_f[3] = {0, 0, 0};
+};
+WetFrame make_wet_frame(const WetParams& params, double t);
+
+// D(uv) = clamp(0.5 + 0.5 sum_{o<O} g^o noise3(F_m 2^o u, F_m 2^o v, 0), 0, 1)  (spec 2.1)
+float mask_D(const WetParams& params, glm::vec2 uv);
+double mask_D_double(const WetParams& params, double u, double v);
+
+// moving = n01(F_a (p + s t))  (paper 2.2, first bracket without t)
+float moving_term(const WetParams& params, const WetFrame& frame, glm::vec3 p);
+double moving_term_double(const WetParams& params, double t, double px, double py, double pz);
+
+// static = n01(F_a p)^f  (paper 2.2, second bracket); time-independent, may be precomputed.
+float static_term(const WetParams& params, glm::vec3 p);
+double static_term_double(const WetParams& params, double px, double py, double pz);
+
+// w_P(t) = (t + moving) - static  (paper 2.2)
+float mask_threshold(float t, float moving, float static_value);
+
+// M(P) = 1 - D where 0 <= D <= w, else 0  (paper 2.1)
+float mask_M(float D, float w);
+double mask_M_double(double D, double w);
+
+}  // namespace wc

@@ -1,0 +1,1 @@
+# perf/: benchmarks and reports live here; they are never run as timed unit tests.
