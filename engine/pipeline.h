@@ -1,0 +1,81 @@
+// The frame pipeline: vertex -> clip/setup -> bin -> per-tile raster and depth (visibility) ->
+// shade each visible pixel once in 2x2 quads, batched per material -> resolve.
+#pragma once
+
+#include "engine/scene.h"
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace wc {
+
+enum class ShadingMode {
+    Analytic,  // spec "analytic": directional lights + ambient on the diffuse term
+    WetMask,   // debug view of the mask: red = M > 0, green = M (the peer's "wetmask")
+};
+const char* shading_mode_name(ShadingMode mode);
+bool parse_shading_mode(const std::string& text, ShadingMode& mode);
+
+struct RenderSettings {
+    int width = 1280;
+    int height = 720;
+    int threads = 0;    // 0: every core the machine has
+    double time = 0.3;  // wet animation time t (spec 2.2)
+    ShadingMode mode = ShadingMode::Analytic;
+};
+
+// Deterministic work counters of one frame (identical for any thread count).
+struct FrameCounters {
+    uint64_t triangles_in = 0;        // source triangles submitted
+    uint64_t triangles_nonfinite = 0; // dropped: NaN/Inf position after the vertex stage
+    uint64_t triangles_culled = 0;    // outside the frustum, back-facing, zero area or between pixel centres
+    uint64_t triangles_clipped = 0;   // source triangles that needed homogeneous clipping
+    uint64_t triangles_setup = 0;     // triangles rasterized (after clipping, so may exceed triangles_in)
+    uint64_t bin_entries = 0;         // (triangle, tile) pairs
+    uint64_t tiles_touched = 0;       // tiles with at least one binned triangle
+    uint64_t blocks_touched = 0;      // 8x8 blocks whose coverage was evaluated
+    uint64_t covered_pixels = 0;      // fragments inside a triangle (before the depth test)
+    uint64_t shaded_pixels = 0;       // visible pixels, each shaded exactly once
+    uint64_t helper_pixels = 0;       // 2x2 quad lanes interpolated for derivatives only
+    uint64_t wet_material_pixels = 0; // shaded pixels of wet materials
+    uint64_t wet_pixels = 0;          // of those, pixels with M > 0
+};
+
+// A rendered frame: linear radiance (before exposure), RGB interleaved, rows top to bottom.
+struct Frame {
+    int width = 0, height = 0;
+    float exposure = 1.0f;
+    std::vector<float> rgb;
+    FrameCounters counters;
+};
+
+// Draws one scene repeatedly; keeps its buffers between frames (no per-frame allocation once
+// warm). Not thread-safe: one frame at a time per Renderer.
+class Renderer {
+public:
+    explicit Renderer(const Scene& scene);
+    ~Renderer();
+    Renderer(const Renderer&) = delete;
+    Renderer& operator=(const Renderer&) = delete;
+
+    void render(const RenderSettings& settings, Frame& frame);
+
+private:
+    struct Impl;
+    std::unique_ptr<Impl> impl_;
+};
+
+// Validates settings (sizes 1..kMaxImageSide, finite time >= 0, threads >= 0); throws wc::Error.
+void validate_settings(const RenderSettings& settings);
+
+// Makes every material named in `names` wet (with default parameters unless already wet);
+// "all" makes every material wet. Throws wc::Error naming an unknown material.
+void make_materials_wet(Scene& scene, const std::vector<std::string>& names);
+
+// Applies "NAME=VALUE" overrides to every wet material (and "time" to the scene's time).
+// Throws wc::Error("--set NAME=VALUE: <problem>").
+void apply_wet_overrides(Scene& scene, const std::vector<std::string>& assignments);
+
+}  // namespace wc

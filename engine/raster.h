@@ -1,0 +1,89 @@
+// The fixed-function rasterizer: homogeneous clipping, fixed-point triangle setup with the
+// top-left fill rule, binning into screen tiles, and block coverage. Every kernel here is the
+// plain scalar reference over a batch; SIMD versions replace the insides, not the interfaces.
+#pragma once
+
+#include <glm/vec2.hpp>
+#include <glm/vec3.hpp>
+#include <glm/vec4.hpp>
+
+#include <array>
+#include <cstdint>
+#include <vector>
+
+namespace wc {
+
+inline constexpr int kSubpixelBits = 8;                 // 1/256 pixel vertex precision
+inline constexpr int kSubpixelOne = 1 << kSubpixelBits;
+inline constexpr int kTileSize = 64;                    // pixels per tile side (binning unit)
+inline constexpr int kBlockSize = 8;                    // pixels per block side (coverage mask unit)
+inline constexpr int kBlocksPerTile = kTileSize / kBlockSize;
+// Largest image side. With the guard band below, fixed-point vertices stay within 2^23 and
+// edge-function products within 2^47: int64 is exact.
+inline constexpr int kMaxImageSide = 8192;
+// Guard band: vertices are clipped to this many pixels around the viewport centre, so huge
+// triangles neither overflow fixed point nor get lost.
+inline constexpr float kGuardBandPixels = 16384.0f;
+
+// A vertex after clipping: clip-space position, and its barycentric weights with respect to
+// the source triangle's three vertices (identity for unclipped vertices), so attributes are
+// interpolated from the source vertices whatever clipping did.
+struct ClipVertex {
+    glm::vec4 clip;
+    glm::vec3 source_bary;
+};
+
+// Sutherland-Hodgman clipping of one triangle against the near and far planes and the guard
+// band, in homogeneous clip space (GL convention: -w <= z <= w). Writes a convex polygon of up
+// to kMaxClipVertices vertices and returns its vertex count (0 when nothing is left).
+inline constexpr int kMaxClipVertices = 9;
+int clip_triangle(const std::array<glm::vec4, 3>& clip, float guard_x, float guard_y,
+                  std::array<ClipVertex, kMaxClipVertices>& out);
+
+// True when the triangle needs clipping (a vertex outside near/far or the guard band).
+bool needs_clipping(const std::array<glm::vec4, 3>& clip, float guard_x, float guard_y);
+
+// True when all three vertices lie outside one frustum plane (trivially invisible).
+bool outside_frustum(const std::array<glm::vec4, 3>& clip);
+
+// A triangle ready to rasterize: fixed-point edge functions, screen bounds, and the planes used
+// to interpolate depth and perspective-correct barycentrics.
+struct SetupTriangle {
+    // Edge function i is E_i(x, y) = a[i] x + b[i] y + c[i] in 8.8 fixed point at pixel
+    // centres; a pixel is covered when all three are >= 0 (the top-left rule is folded into c).
+    int64_t a[3], b[3], c[3];
+    int32_t min_x, min_y, max_x, max_y;  // inclusive pixel bounds, clipped to the viewport
+    // Screen-space (affine) barycentrics of vertices 1 and 2 at the centre of pixel (x, y):
+    // lambda = l0 + ldx (x - min_x) + ldy (y - min_y). Measured from the triangle's own corner so
+    // float keeps its precision far from the image origin.
+    float l1_0, l1_dx, l1_dy, l2_0, l2_dx, l2_dy;
+    float z[3];        // NDC depth of the three vertices (affine in screen space)
+    float inv_w[3];    // 1 / w of the three vertices (for perspective correction)
+    glm::vec3 source_bary[3];  // barycentrics of each vertex in the source triangle
+    uint32_t source;   // index of the source triangle in the frame's triangle list
+    bool back_facing;  // drawn from its back (double-sided materials): flip the normal
+};
+
+enum class CullMode { Back, None };
+
+// Fixed-point setup of a (clipped) triangle in a width x height viewport. Returns false when the
+// triangle is culled: back-facing under CullMode::Back, zero area after snapping, or no pixel
+// centre inside the viewport bounds.
+bool setup_triangle(const ClipVertex& v0, const ClipVertex& v1, const ClipVertex& v2, int width, int height,
+                    CullMode cull, uint32_t source, SetupTriangle& out);
+
+// Coverage of one 8x8 block whose top-left pixel is (x0, y0): bit (row * 8 + col) is set when
+// the pixel centre is inside the triangle and inside the viewport bounds of the triangle.
+uint64_t block_coverage(const SetupTriangle& tri, int x0, int y0);
+
+// Depth of the triangle at the centre of pixel (x, y): z interpolated affinely in screen space.
+float triangle_depth(const SetupTriangle& tri, int x, int y);
+
+// Screen-space barycentrics (lambda0, lambda1, lambda2) at the centre of pixel (x, y); helper
+// pixels outside the triangle extrapolate the same planes.
+glm::vec3 screen_barycentrics(const SetupTriangle& tri, int x, int y);
+
+// Perspective-correct barycentrics in the source triangle from screen-space ones.
+glm::vec3 source_barycentrics(const SetupTriangle& tri, glm::vec3 lambda);
+
+}  // namespace wc
