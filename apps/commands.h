@@ -1,0 +1,49 @@
+// The wetcloth commands, each a thin layer over engine/.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace CLI {
+class App;
+}
+
+namespace wc::app {
+
+// Options every scene-rendering command shares.
+struct SceneOptions {
+    std::string path;  // empty: the built-in default scene
+    std::string size = "1280x720";
+    int threads = 0;
+    std::string mode = "analytic";
+    std::vector<std::string> set;  // NAME=VALUE wet overrides
+    std::vector<std::string> wet;  // material names to make wet ("all")
+};
+void add_scene_options(CLI::App& command, SceneOptions& options);
+
+struct RenderOptions {
+    SceneOptions scene;
+    std::optional<double> time;
+    std::string out = "render.png";
+    std::string linear_out;
+};
+
+struct AnimateOptions {
+    SceneOptions scene;
+    double from = 0.0, to = 1.0;
+    int frames = 0;
+    std::string out_dir;
+    std::optional<int> first, last;
+};
+
+struct EvalOptions {
+    std::vector<std::string> set;
+    std::string precision = "float";
+};
+
+int run_render(const RenderOptions& options);
+int run_animate(const AnimateOptions& options);
+int run_eval(const EvalOptions& options);
+
+}  // namespace wc::app

@@ -1,0 +1,69 @@
+// wetcloth: the command-line front end. Thin: it parses options (CLI11) and calls engine/.
+#include "apps/commands.h"
+
+#include "engine/error.h"
+
+#include <CLI/CLI.hpp>
+
+#include <cstdio>
+#include <exception>
+
+int main(int argc, char** argv) {
+    CLI::App app{"wetcloth: a CPU tile rasterizer for rain-wet cloth (Kwon, Kim, Lee).\n"
+                 "Run 'wetcloth COMMAND --help' for a command's options."};
+    app.require_subcommand(1);
+    app.set_help_all_flag("--help-all", "Every command's options");
+
+    wc::app::RenderOptions render_opts;
+    CLI::App* render = app.add_subcommand("render", "Render one frame (no SCENE: the built-in scene)");
+    wc::app::add_scene_options(*render, render_opts.scene);
+    render->add_option("--time", render_opts.time, "Wet animation time t (default: the scene's, else 0.3)");
+    render->add_option("--out", render_opts.out, "8-bit sRGB image (PNG)")->capture_default_str();
+    render->add_option("--linear-out", render_opts.linear_out, "Linear float image (EXR)");
+
+    wc::app::AnimateOptions animate_opts;
+    CLI::App* animate = app.add_subcommand("animate", "Render a frame sequence over a time range");
+    wc::app::add_scene_options(*animate, animate_opts.scene);
+    animate->add_option("--from", animate_opts.from, "Time of the first frame")->required();
+    animate->add_option("--to", animate_opts.to, "Time of the last frame")->required();
+    animate->add_option("--frames", animate_opts.frames, "Number of frames in the whole sequence")->required();
+    animate->add_option("--out-dir", animate_opts.out_dir, "Folder for frame_NNNN.png")->required();
+    animate->add_option("--first", animate_opts.first, "First frame index to render (sharding)");
+    animate->add_option("--last", animate_opts.last, "Last frame index to render, inclusive (sharding)");
+
+    wc::app::EvalOptions eval_opts;
+    CLI::App* eval = app.add_subcommand(
+        "eval", "Evaluate the material's noise and mask terms at points read as CSV (u,v,x,y,z,t) on stdin");
+    eval->add_option("--set", eval_opts.set, "Override a wet parameter, NAME=VALUE (vectors: a,b,c)");
+    eval->add_option("--precision", eval_opts.precision, "float (the renderer's path) or double (reference)")
+        ->check(CLI::IsMember({"float", "double"}))
+        ->capture_default_str();
+
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::CallForHelp& e) {
+        return app.exit(e);
+    } catch (const CLI::CallForAllHelp& e) {
+        return app.exit(e);
+    } catch (const CLI::ParseError& e) {
+        std::string message = e.what();
+        std::fprintf(stderr, "wetcloth: %s (see --help)\n", message.c_str());
+        return 2;
+    }
+
+    try {
+        if (*render) return wc::app::run_render(render_opts);
+        if (*animate) return wc::app::run_animate(animate_opts);
+        if (*eval) return wc::app::run_eval(eval_opts);
+    } catch (const wc::Error& e) {
+        std::fprintf(stderr, "wetcloth: %s\n", e.what());
+        return 1;
+    } catch (const std::bad_alloc&) {
+        std::fprintf(stderr, "wetcloth: out of memory\n");
+        return 1;
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "wetcloth: %s\n", e.what());
+        return 1;
+    }
+    return 2;
+}
