@@ -1,0 +1,99 @@
+// Scalar batch references of the spec's "analytic" lighting. One point at a time through the
+// scalar functions, so they are the exact model the SIMD kernels are tested against.
+#include "material/shade.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "material/brdf.h"
+
+namespace wc {
+
+namespace {
+
+// A squared length below this (|x| < 1e-15), or one that is NaN or overflows, has no usable
+// direction and takes the fallback.
+constexpr float kMinLength2 = 1.0e-30f;
+
+inline bool normalize_into(float x, float y, float z, glm::vec3& out) {
+    const float length2 = (x * x + y * y) + z * z;
+    if (!(length2 > kMinLength2 && length2 <= std::numeric_limits<float>::max())) return false;
+    const float inv_length = 1.0f / std::sqrt(length2);
+    out = glm::vec3(x * inv_length, y * inv_length, z * inv_length);
+    return true;
+}
+
+// Unit n and v at point k. Degenerate input never gives NaN: a zero (or non-finite) view
+// vector looks along the normal (v = n); a zero normal faces the viewer (n = v); both zero
+// give n = v = (0, 0, 1).
+inline void unit_normal_and_view(const ShadeInputs& in, size_t k, glm::vec3& n, glm::vec3& v) {
+    const bool has_n = normalize_into(in.nx[k], in.ny[k], in.nz[k], n);
+    const bool has_v = normalize_into(in.vx[k], in.vy[k], in.vz[k], v);
+    if (!has_n && !has_v) {
+        n = v = glm::vec3(0.0f, 0.0f, 1.0f);
+    } else if (!has_n) {
+        n = v;
+    } else if (!has_v) {
+        v = n;
+    }
+}
+
+// Spec "analytic": sum_i f(l_i, v) E_i max(n.l_i, 0) + L_a C.
+inline glm::vec3 analytic_radiance(const AnalyticLighting& lighting, glm::vec3 n, glm::vec3 v,
+                                   glm::vec3 color, float roughness, float specular, float k_d,
+                                   float k_s) {
+    glm::vec3 sum(0.0f);
+    const int light_count = std::min(lighting.light_count, kMaxDirectionalLights);
+    for (int i = 0; i < light_count; ++i) {
+        const glm::vec3 f =
+            brdf_cos(n, v, lighting.to_light[i], color, roughness, specular, k_d, k_s);
+        const glm::vec3 e = lighting.irradiance[i];
+        sum = glm::vec3(sum.x + f.x * e.x, sum.y + f.y * e.y, sum.z + f.z * e.z);
+    }
+    const glm::vec3 la = lighting.ambient_radiance;
+    return {sum.x + la.x * color.x, sum.y + la.y * color.y, sum.z + la.z * color.z};
+}
+
+}  // namespace
+
+// Spec 2.1-2.3, analytic lighting: D(uv), w_P(t), M, then C, R, S and
+// L_o = sum f(l, v) E max(n.l, 0) + L_a C.
+void shade_wet_batch(const WetParams& params, const WetFrame& frame,
+                     const AnalyticLighting& lighting, const ShadeInputs& in,
+                     const ShadeOutputs& out) {
+    for (size_t k = 0; k < in.count; ++k) {
+        const float D = mask_D(params, glm::vec2(in.u[k], in.v[k]));
+        const glm::vec3 p(in.px[k], in.py[k], in.pz[k]);
+        const float w =
+            mask_threshold(frame.time, moving_term(params, frame, p), static_term(params, p));
+        const float M = mask_M(D, w);
+        const SurfaceMix mix = wet_surface_mix(params, M, glm::vec3(in.br[k], in.bg[k], in.bb[k]));
+        glm::vec3 n, v;
+        unit_normal_and_view(in, k, n, v);
+        const glm::vec3 lo = analytic_radiance(lighting, n, v, mix.color, mix.roughness,
+                                               mix.specular, params.k_d, params.k_s);
+        out.r[k] = lo.x;
+        out.g[k] = lo.y;
+        out.b[k] = lo.z;
+        if (out.mask) out.mask[k] = M;
+    }
+}
+
+// Spec 2.3 with M = 0, analytic lighting: C = B, R and S from the dry material.
+void shade_dry_batch(const DryParams& params, const AnalyticLighting& lighting,
+                     const ShadeInputs& in, const ShadeOutputs& out) {
+    for (size_t k = 0; k < in.count; ++k) {
+        glm::vec3 n, v;
+        unit_normal_and_view(in, k, n, v);
+        const glm::vec3 lo =
+            analytic_radiance(lighting, n, v, glm::vec3(in.br[k], in.bg[k], in.bb[k]),
+                              params.roughness, params.specular, params.k_d, params.k_s);
+        out.r[k] = lo.x;
+        out.g[k] = lo.y;
+        out.b[k] = lo.z;
+        if (out.mask) out.mask[k] = 0.0f;
+    }
+}
+
+}  // namespace wc
