@@ -1,7 +1,7 @@
 // glTF 2.0 loading (.gltf and .glb) through tinygltf 2.7, with every value the renderer relies
 // on checked here, because tinygltf parses but does not validate ranges or graphs.
 //
-// Decisions (README "Scene files"):
+// Decisions:
 // - Primitives of mode TRIANGLES are drawn; TRIANGLE_STRIP and TRIANGLE_FAN are converted to
 //   lists; POINTS and LINE* are skipped, counted and reported once on stderr. A scene with no
 //   drawable triangle is an error.
@@ -394,11 +394,26 @@ private:
         return false;
     }
 
+    // tinygltf stores every JSON integer as an int, so 4294967296 would silently become index 0.
+    // No value this loader accepts needs more than 31 bits (files are at most 1 GiB).
+    void check_integers(const json& v, const std::string& where) const {
+        if (v.is_number_unsigned()) {
+            if (v.get<uint64_t>() > uint64_t(std::numeric_limits<int>::max())) fail("integer " + v.dump() + " at " + where + " is out of range");
+        } else if (v.is_number_integer()) {
+            const int64_t i = v.get<int64_t>();
+            if (i < std::numeric_limits<int>::min() || i > std::numeric_limits<int>::max()) fail("integer " + v.dump() + " at " + where + " is out of range");
+        } else if (v.is_array()) {
+            for (size_t i = 0; i < v.size(); ++i) check_integers(v[i], where + "/" + std::to_string(i));
+        } else if (v.is_object()) {
+            for (auto it = v.begin(); it != v.end(); ++it) check_integers(it.value(), where + "/" + quoted(it.key()));
+        }
+    }
+
     // What tinygltf would open is checked before it runs: URIs (it opens any path it is given),
     // buffer view ranges (it copies image bytes from them unchecked), the version and the
     // required extensions.
     void prescan() {
-        json doc;
+        json& doc = doc_;
         try {
             doc = json::parse(file_.begin() + static_cast<std::ptrdiff_t>(json_begin_),
                               file_.begin() + static_cast<std::ptrdiff_t>(json_begin_ + json_size_));
@@ -406,6 +421,7 @@ private:
             fail("invalid JSON: " + one_line(e.what()));
         }
         if (!doc.is_object()) fail("the JSON top level is not an object");
+        check_integers(doc, "");
 
         const json* asset = member(doc, "asset");
         const json* version = asset ? member(*asset, "version") : nullptr;
@@ -690,50 +706,52 @@ private:
     // ---- materials and textures ------------------------------------------------------------
 
     // A JSON number or array of numbers as the text set_wet_param parses ("24", "0.3,0.2,0.1").
-    static bool value_as_text(const tinygltf::Value& v, std::string* out) {
-        if (v.IsInt()) {
-            *out = std::to_string(v.GetNumberAsInt());
+    static bool json_as_text(const json& v, std::string* out) {
+        if (v.is_number_integer()) {
+            *out = v.dump();
             return true;
         }
-        if (v.IsReal()) {
+        if (v.is_number_float()) {
             char buffer[40];
-            std::snprintf(buffer, sizeof buffer, "%.17g", v.GetNumberAsDouble());
+            std::snprintf(buffer, sizeof buffer, "%.17g", v.get<double>());
             *out = buffer;
             return true;
         }
-        if (!v.IsArray() || v.ArrayLen() == 0) return false;
+        if (!v.is_array() || v.empty()) return false;
         out->clear();
-        for (size_t i = 0; i < v.ArrayLen(); ++i) {
-            const tinygltf::Value& e = v.Get(static_cast<int>(i));
+        for (size_t i = 0; i < v.size(); ++i) {
             std::string part;
-            if (e.IsArray() || !value_as_text(e, &part)) return false;
+            if (v[i].is_array() || !json_as_text(v[i], &part)) return false;
             if (i) *out += ",";
             *out += part;
         }
         return true;
     }
 
-    void read_wet_params(const tinygltf::Value& wet, Material& m, const std::string& label) {
-        if (!wet.IsObject()) fail(label + ": extras.wet_cloth is not an object");
+    // Read from the JSON itself: tinygltf's Value drops nulls and empty arrays and truncates
+    // integers, which would let a typo through as a default.
+    void read_wet_params(const json& wet, Material& m, const std::string& label) {
+        if (!wet.is_object()) fail(label + ": extras.wet_cloth is not an object");
         m.wet = true;
-        for (const std::string& key : wet.Keys()) {
-            const tinygltf::Value& v = wet.Get(key);
+        const auto& names = wet_param_names();
+        for (auto it = wet.begin(); it != wet.end(); ++it) {
+            const std::string& key = it.key();
+            const json& v = it.value();
             if (key == "time") {
-                const double t = v.IsNumber() ? v.GetNumberAsDouble() : std::nan("");
+                const double t = v.is_number() ? v.get<double>() : std::nan("");
                 if (!(std::isfinite(t) && t >= 0.0 && t <= std::numeric_limits<float>::max())) {
-                    fail(label + ": time: expected a finite number >= 0");
+                    fail(label + ": time: expected a finite number >= 0, got " + quoted(v.dump()));
                 }
                 if (!scene_.time) scene_.time = t;
                 continue;
             }
-            const auto& names = wet_param_names();
             if (std::find(names.begin(), names.end(), key) == names.end()) {
                 std::string known;
                 for (std::string_view n : names) known.append(" ").append(n);
                 fail(label + ": unknown wet_cloth field " + quoted(key) + " (known:" + known + " time)");
             }
             std::string text;
-            if (!value_as_text(v, &text)) fail(label + ": " + key + ": expected a number or an array of numbers");
+            if (!json_as_text(v, &text)) fail(label + ": " + key + ": expected a number or an array of numbers, got " + quoted(v.dump()));
             const std::string problem = set_wet_param(m.wet_params, key, text);
             if (!problem.empty()) fail(label + ": " + one_line(problem));
         }
@@ -900,8 +918,10 @@ private:
             m.roughness = unit(pbr.roughnessFactor, "roughnessFactor");
             m.metallic = unit(pbr.metallicFactor, "metallicFactor");
             m.double_sided = src.doubleSided;
+            if (src.alphaMode != "OPAQUE") warn("alphaMode BLEND and MASK are not supported; such materials are drawn opaque");
             m.base_color = texture_ref(pbr.baseColorTexture, label);
-            if (src.extras.IsObject() && src.extras.Has("wet_cloth")) read_wet_params(src.extras.Get("wet_cloth"), m, label);
+            const json* extras = member(doc_.at("materials").at(i), "extras");
+            if (const json* wet = extras ? member(*extras, "wet_cloth") : nullptr; wet) read_wet_params(*wet, m, label);
             scene_.materials.push_back(std::move(m));
         }
     }
@@ -1271,27 +1291,32 @@ private:
         scene_.lights.push_back(out);
     }
 
-    void read_extras(const tinygltf::Value& extras, const std::string& where) {
-        if (!extras.IsObject()) return;
-        if (extras.Has("ambient_radiance")) {
-            double v[3];
-            if (!number_array(extras.Get("ambient_radiance"), 3, v) || v[0] < 0 || v[1] < 0 || v[2] < 0) {
-                fail(where + "ambient_radiance must be 3 finite numbers >= 0");
+    void read_extras(const json* extras, const std::string& where) {
+        if (!extras || !extras->is_object()) return;
+        if (const json* ambient = member(*extras, "ambient_radiance"); ambient) {
+            bool ok = ambient->is_array() && ambient->size() == 3;
+            for (size_t k = 0; ok && k < 3; ++k) {
+                const json& c = (*ambient)[k];
+                ok = c.is_number() && std::isfinite(c.get<double>()) && c.get<double>() >= 0.0 &&
+                     c.get<double>() <= std::numeric_limits<float>::max();
+                if (ok) scene_.ambient_radiance[static_cast<int>(k)] = c.get<float>();
             }
-            scene_.ambient_radiance = glm::vec3(glm::dvec3(v[0], v[1], v[2]));
+            if (!ok) fail(where + "ambient_radiance must be 3 finite numbers >= 0, got " + quoted(ambient->dump()));
         }
-        if (extras.Has("exposure")) {
-            const tinygltf::Value& e = extras.Get("exposure");
-            const double x = e.IsNumber() ? e.GetNumberAsDouble() : -1.0;
-            if (!(std::isfinite(x) && x > 0.0 && x <= std::numeric_limits<float>::max())) fail(where + "exposure must be a finite number > 0");
+        if (const json* exposure = member(*extras, "exposure"); exposure) {
+            const double x = exposure->is_number() ? exposure->get<double>() : -1.0;
+            if (!(std::isfinite(x) && x > 0.0 && x <= std::numeric_limits<float>::max())) {
+                fail(where + "exposure must be a finite number > 0, got " + quoted(exposure->dump()));
+            }
             scene_.exposure = static_cast<float>(x);
         }
     }
 
     void read_scene_extras() {
-        read_extras(model_.extras, "extras.");
+        read_extras(member(doc_, "extras"), "extras.");
         if (scene_index_ >= 0) {
-            read_extras(model_.scenes[static_cast<size_t>(scene_index_)].extras, "scene " + std::to_string(scene_index_) + " extras.");
+            read_extras(member(doc_.at("scenes").at(static_cast<size_t>(scene_index_)), "extras"),
+                        "scene " + std::to_string(scene_index_) + " extras.");
         }
     }
 
@@ -1314,6 +1339,7 @@ private:
     FsState fs_state_;
     ImageBytes images_;
     std::vector<fs::path> image_paths_;
+    json doc_;  // the file's JSON, for values tinygltf's Value would not keep exactly
     tinygltf::Model model_;
 
     std::vector<int> parent_;

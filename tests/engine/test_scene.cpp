@@ -704,6 +704,9 @@ TEST_CASE("hostile: node graphs with cycles, two parents or too much depth", "[s
     Synth missing;
     missing.doc["nodes"][0]["children"] = {7};
     require_error(missing.write(dir, "child"), {"child 7"});
+    Synth wrap;  // truncated to int by tinygltf this would be node 0's valid mesh 0
+    wrap.doc["nodes"][0]["mesh"] = 4294967296;
+    require_error(wrap.write(dir, "wrap"), {"out of range"});
     Synth bad_scene;
     bad_scene.doc["scene"] = 4;
     require_error(bad_scene.write(dir, "scene"), {"scene 4"});
@@ -723,6 +726,10 @@ TEST_CASE("hostile: bad wet_cloth values and unknown fields", "[scene][hostile]"
     require_error(with_wet({{"drift", {1, 2}}}, "short"), {"'cotton'", "drift"});
     require_error(with_wet({{"time", -1}}, "time"), {"'cotton'", "time"});
     require_error(with_wet(json::array({1}), "array"), {"'cotton'", "wet_cloth"});
+    require_error(with_wet({{"beta", nullptr}}, "null"), {"'cotton'", "beta"});
+    require_error(with_wet({{"drift", json::array()}}, "empty"), {"'cotton'", "drift"});
+    // tinygltf would truncate this to 2.
+    require_error(with_wet({{"mask_octaves", 4294967298}}, "wrap"), {"4294967298", "out of range"});
     Synth exposure;
     exposure.doc["extras"] = {{"exposure", 0}};
     require_error(exposure.write(dir, "exposure"), {"exposure"});
