@@ -12,6 +12,12 @@
 // - A primitive without a material gets a glTF default material appended to Scene::materials.
 // - Only images used as some material's baseColorTexture are read and decoded; the others are
 //   never opened.
+// - A primitive without NORMAL is flat shaded (glTF rule): its corners are unwelded and take
+//   their face's normal. Normals in the file are normalized; zero-length ones become +Z.
+// - NaN in attribute data is kept (the rasterizer drops those triangles).
+// - alphaMode is ignored: every material is drawn opaque (a warning says so).
+// - Limits: 1 GiB per file, 2^27 vertices and 2^27 indices in the whole scene, node depth 256,
+//   images up to 16384 pixels a side and 16 Mpx.
 // - File access is confined to the scene file's folder (engine/fs_guard.h).
 #include "engine/error.h"
 #include "engine/fs_guard.h"
@@ -395,17 +401,20 @@ private:
     }
 
     // tinygltf stores every JSON integer as an int, so 4294967296 would silently become index 0.
-    // No value this loader accepts needs more than 31 bits (files are at most 1 GiB).
-    void check_integers(const json& v, const std::string& where) const {
+    // No value this loader accepts needs more than 31 bits (files are at most 1 GiB). Nesting is
+    // bounded too: this walk and tinygltf's parse of extras recurse.
+    void check_integers(const json& v, const std::string& where, int depth = 0) const {
+        constexpr int kMaxJsonDepth = 64;
+        if (depth > kMaxJsonDepth) fail("the JSON nests deeper than " + std::to_string(kMaxJsonDepth) + " levels at " + where.substr(0, 200));
         if (v.is_number_unsigned()) {
             if (v.get<uint64_t>() > uint64_t(std::numeric_limits<int>::max())) fail("integer " + v.dump() + " at " + where + " is out of range");
         } else if (v.is_number_integer()) {
             const int64_t i = v.get<int64_t>();
             if (i < std::numeric_limits<int>::min() || i > std::numeric_limits<int>::max()) fail("integer " + v.dump() + " at " + where + " is out of range");
         } else if (v.is_array()) {
-            for (size_t i = 0; i < v.size(); ++i) check_integers(v[i], where + "/" + std::to_string(i));
+            for (size_t i = 0; i < v.size(); ++i) check_integers(v[i], where + "/" + std::to_string(i), depth + 1);
         } else if (v.is_object()) {
-            for (auto it = v.begin(); it != v.end(); ++it) check_integers(it.value(), where + "/" + quoted(it.key()));
+            for (auto it = v.begin(); it != v.end(); ++it) check_integers(it.value(), where + "/" + quoted(it.key()), depth + 1);
         }
     }
 

@@ -779,6 +779,15 @@ TEST_CASE("hostile: version, extensions, JSON", "[scene][hostile]") {
     require_error(draco.write(dir, "draco"), {"KHR_draco_mesh_compression"});
     write_text(dir / "broken.gltf", "{\"asset\": {\"version\": \"2.0\"}, ");
     require_error((dir / "broken.gltf").string(), {"invalid JSON"});
+    Synth deep;
+    json nested = 1;
+    for (int i = 0; i < 100; ++i) nested = json::array({nested});
+    deep.doc["extras"] = {{"deep", nested}};
+    require_error(deep.write(dir, "nested"), {"nests deeper than 64"});
+    // Far deeper than any stack allows recursion for, written as text.
+    write_text(dir / "abyss.gltf", "{\"asset\": {\"version\": \"2.0\"}, \"extras\": " + std::string(200000, '[') +
+                                       std::string(200000, ']') + "}");
+    require_error((dir / "abyss.gltf").string(), {"nests deeper"});
     write_text(dir / "array.gltf", "[1, 2]");
     require_error((dir / "array.gltf").string(), {"not an object"});
 }
