@@ -10,6 +10,7 @@
 #include <glm/gtc/matrix_transform.hpp>
 #include <glm/mat3x3.hpp>
 #include <tbb/enumerable_thread_specific.h>
+#include <tbb/global_control.h>
 #include <tbb/info.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
@@ -476,6 +477,10 @@ void Renderer::render(const RenderSettings& settings, Frame& frame) {
     validate_settings(settings);
     Impl& im = *impl_;
     int threads = settings.threads > 0 ? settings.threads : tbb::info::default_concurrency();
+    // TBB caps workers at the core count unless told otherwise; a user asking for more threads
+    // (oversubscription, or the determinism tests) gets them.
+    tbb::global_control allow(tbb::global_control::max_allowed_parallelism,
+                              size_t(std::max(threads, tbb::info::default_concurrency())));
     if (!im.arena || im.arena_threads != threads) {
         im.arena = std::make_unique<tbb::task_arena>(threads);
         im.arena_threads = threads;

@@ -1,0 +1,141 @@
+// Whole-frame tests: the bench scene's wet share grows with t, wet pixels are darker, frames are
+// identical for any thread count, and the frame matches the independent llvmpipe peer.
+#include "engine/image_io.h"
+#include "engine/pipeline.h"
+#include "engine/scene.h"
+#include "tests/support.h"
+
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <cstring>
+#include <glm/gtc/matrix_transform.hpp>
+
+namespace {
+
+wc::Frame render(const wc::Scene& scene, int width, int height, double t, int threads = 2,
+                 wc::ShadingMode mode = wc::ShadingMode::Analytic) {
+    wc::Renderer renderer(scene);
+    wc::RenderSettings settings;
+    settings.width = width;
+    settings.height = height;
+    settings.time = t;
+    settings.threads = threads;
+    settings.mode = mode;
+    wc::Frame frame;
+    renderer.render(settings, frame);
+    return frame;
+}
+
+double psnr_8bit(const std::vector<unsigned char>& a, const std::vector<float>& b_unit) {
+    REQUIRE(a.size() == b_unit.size());
+    double se = 0.0;
+    for (size_t i = 0; i < a.size(); ++i) {
+        double d = double(a[i]) - std::round(double(b_unit[i]) * 255.0);
+        se += d * d;
+    }
+    double mse = se / double(a.size());
+    return mse == 0.0 ? 99.0 : 10.0 * std::log10(255.0 * 255.0 / mse);
+}
+
+float luminance(const float* rgb) { return 0.2126f * rgb[0] + 0.7152f * rgb[1] + 0.0722f * rgb[2]; }
+
+}  // namespace
+
+TEST_CASE("bench scene: the wet share of cloth pixels rises with t and wet is darker", "[render][bench]") {
+    wc::Scene scene = wc::load_gltf(wc::test::shared_path("bench/drape.gltf"));
+    double previous = -1.0;
+    const double times[] = {0.0, 0.3, 0.6};
+    const double low[] = {0.002, 0.40, 0.80}, high[] = {0.10, 0.75, 0.995};
+    for (int i = 0; i < 3; ++i) {
+        wc::Frame frame = render(scene, 640, 360, times[i]);
+        const wc::FrameCounters& c = frame.counters;
+        REQUIRE(c.wet_material_pixels > 50000);
+        double share = double(c.wet_pixels) / double(c.wet_material_pixels);
+        WARN("t = " << times[i] << ": wet share of visible cloth pixels " << share);
+        REQUIRE(share > previous);
+        REQUIRE(share > low[i]);
+        REQUIRE(share < high[i]);
+        previous = share;
+
+        // Wet pixels (M > 0 in the wetmask view) are darker on average than dry cloth pixels.
+        wc::Frame mask = render(scene, 640, 360, times[i], 2, wc::ShadingMode::WetMask);
+        double wet_sum = 0, dry_sum = 0;
+        size_t wet_n = 0, dry_n = 0;
+        for (size_t p = 0; p < size_t(640) * 360; ++p) {
+            bool cloth_wet = mask.rgb[3 * p] == 1.0f;
+            bool cloth_dry = mask.rgb[3 * p] == 0.0f && mask.rgb[3 * p + 1] == 0.0f && frame.rgb[3 * p] > 0.3f;
+            if (cloth_wet) wet_sum += luminance(&frame.rgb[3 * p]), ++wet_n;
+            if (cloth_dry) dry_sum += luminance(&frame.rgb[3 * p]), ++dry_n;
+        }
+        REQUIRE(wet_n > 100);
+        REQUIRE(dry_n > 100);
+        WARN("t = " << times[i] << ": mean luminance wet " << wet_sum / wet_n << " dry " << dry_sum / dry_n);
+        REQUIRE(wet_sum / wet_n < 0.9 * (dry_sum / dry_n));
+    }
+}
+
+TEST_CASE("frames are bit-identical for 1 and 2 and 7 threads", "[render][determinism]") {
+    wc::Scene bench = wc::load_gltf(wc::test::shared_path("bench/drape.gltf"));
+    wc::Scene builtin = wc::make_default_scene();
+    for (const wc::Scene* scene : {&bench, &builtin}) {
+        wc::Frame one = render(*scene, 421, 237, 0.45, 1);
+        for (int threads : {2, 7}) {
+            wc::Frame other = render(*scene, 421, 237, 0.45, threads);
+            INFO(scene->source << " with " << threads << " threads");
+            REQUIRE(other.rgb.size() == one.rgb.size());
+            REQUIRE(std::memcmp(other.rgb.data(), one.rgb.data(), one.rgb.size() * sizeof(float)) == 0);
+            REQUIRE(wc::frame_to_srgb8(other) == wc::frame_to_srgb8(one));
+            REQUIRE(other.counters.shaded_pixels == one.counters.shaded_pixels);
+            REQUIRE(other.counters.covered_pixels == one.counters.covered_pixels);
+            REQUIRE(other.counters.helper_pixels == one.counters.helper_pixels);
+        }
+    }
+}
+
+TEST_CASE("bench frame matches the llvmpipe peer at PSNR >= 40 dB", "[render][peer]") {
+    wc::Scene scene = wc::load_gltf(wc::test::shared_path("bench/drape.gltf"));
+    for (const char* t : {"0", "0.3", "0.6"}) {
+        wc::Frame frame = render(scene, 1280, 720, std::stod(t));
+        wc::ImageRGB peer = wc::read_image_rgb(wc::test::data_path(std::string("peer/analytic_t") + t + ".png"));
+        REQUIRE(peer.width == 1280);
+        REQUIRE(peer.height == 720);
+        double psnr = psnr_8bit(wc::frame_to_srgb8(frame), peer.rgb);
+        WARN("t = " << t << ": PSNR against the llvmpipe peer " << psnr << " dB");
+        REQUIRE(psnr >= 40.0);
+    }
+}
+
+TEST_CASE("counters add up and every pixel is finite", "[render][counters]") {
+    wc::Scene scene = wc::load_gltf(wc::test::shared_path("bench/drape.gltf"));
+    wc::Frame frame = render(scene, 333, 201, 0.3);
+    const wc::FrameCounters& c = frame.counters;
+    REQUIRE(c.triangles_in == 73728 + 2);
+    REQUIRE(c.shaded_pixels <= size_t(333) * 201);
+    REQUIRE(c.covered_pixels >= c.shaded_pixels);
+    REQUIRE(c.shaded_pixels > 30000);
+    REQUIRE(c.triangles_setup + c.triangles_culled >= c.triangles_in - c.triangles_nonfinite);
+    for (float v : frame.rgb) REQUIRE(std::isfinite(v));
+}
+
+TEST_CASE("the built-in scene renders wet prints without any file", "[render][default]") {
+    wc::Scene scene = wc::make_default_scene();
+    REQUIRE(scene.source == "<built-in>");
+    wc::Frame frame = render(scene, 320, 180, scene.time.value_or(0.3));
+    REQUIRE(frame.counters.wet_material_pixels > 5000);
+    REQUIRE(frame.counters.wet_pixels > frame.counters.wet_material_pixels / 5);
+    REQUIRE(frame.counters.wet_pixels < frame.counters.wet_material_pixels);
+    for (float v : frame.rgb) REQUIRE(std::isfinite(v));
+}
+
+TEST_CASE("a camera inside the scene clips at the near plane without NaN", "[render][clip]") {
+    wc::Scene scene = wc::load_gltf(wc::test::shared_path("bench/drape.gltf"));
+    // Camera just above the cloth looking across it: triangles cross the near plane and reach
+    // far outside the guard band.
+    scene.camera.world = glm::inverse(glm::lookAt(glm::vec3(0.0f, 0.1f, 0.9f), glm::vec3(0.0f, 0.3f, -1.0f),
+                                                  glm::vec3(0.0f, 1.0f, 0.0f)));
+    wc::Frame frame = render(scene, 256, 144, 0.3);
+    REQUIRE(frame.counters.triangles_clipped > 0);
+    REQUIRE(frame.counters.shaded_pixels > 256 * 144 / 2);
+    for (float v : frame.rgb) REQUIRE(std::isfinite(v));
+}
