@@ -154,7 +154,7 @@ Scene make_default_scene() {
     form.roughness = 0.6f;
     Material ground;
     ground.name = "ground";
-    ground.base_color_factor = {0.25f, 0.25f, 0.25f, 1.0f};
+    ground.base_color_factor = {0.09f, 0.08f, 0.07f, 1.0f};  // dark stone: reads apart from the sky-coloured background
     ground.roughness = 1.0f;
     scene.materials = {cloth, form, ground};
 
