@@ -57,12 +57,24 @@ struct SetupTriangle {
     // lambda = l0 + ldx (x - min_x) + ldy (y - min_y). Measured from the triangle's own corner so
     // float keeps its precision far from the image origin.
     float l1_0, l1_dx, l1_dy, l2_0, l2_dx, l2_dy;
-    float z[3];        // NDC depth of the three vertices (affine in screen space)
+    // NDC depth, affine in screen space: z = (z0 + z_dx (x - min_x)) + z_dy (y - min_y).
+    float z0, z_dx, z_dy;
     float inv_w[3];    // 1 / w of the three vertices (for perspective correction)
     glm::vec3 source_bary[3];  // barycentrics of each vertex in the source triangle
     uint32_t source;   // index of the source triangle in the frame's triangle list
     bool back_facing;  // drawn from its back (double-sided materials): flip the normal
+    bool clipped;      // source_bary is not the identity
 };
+
+// A vertex projected to the screen: 8.8 fixed-point position (rows top to bottom), NDC depth
+// and 1/w. Computed once per vertex by the vertex stage for vertices that need no clipping.
+struct ScreenVertex {
+    int64_t x, y;
+    float z, inv_w;
+};
+
+// Projects a clip-space vertex with w > 0 inside the guard band; false for anything else.
+bool project_vertex(const glm::vec4& clip, int width, int height, ScreenVertex& out);
 
 enum class CullMode { Back, None };
 
@@ -71,6 +83,11 @@ enum class CullMode { Back, None };
 // centre inside the viewport bounds.
 bool setup_triangle(const ClipVertex& v0, const ClipVertex& v1, const ClipVertex& v2, int width, int height,
                     CullMode cull, uint32_t source, SetupTriangle& out);
+
+// The same setup from already projected vertices of an unclipped triangle (identity
+// barycentrics); gives bit-identical results to setup_triangle.
+bool setup_projected_triangle(const ScreenVertex& v0, const ScreenVertex& v1, const ScreenVertex& v2, int width,
+                              int height, CullMode cull, uint32_t source, SetupTriangle& out);
 
 // Coverage of one 8x8 block whose top-left pixel is (x0, y0): bit (row * 8 + col) is set when
 // the pixel centre is inside the triangle and inside the viewport bounds of the triangle.
