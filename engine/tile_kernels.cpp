@@ -1,0 +1,213 @@
+// Highway versions of the tile kernels, compiled once per SIMD target (foreach_target) and
+// chosen at run time. They evaluate the scalar references' float formulas in the same order
+// (no FMA: -ffp-contract=off, and Mul/Add rather than MulAdd), so both give the same bits.
+#include "engine/tile_kernels.h"
+#include "engine/tile_kernels_internal.h"
+
+#include <cfloat>
+#include <cstdlib>
+#include <cstring>
+
+#undef HWY_TARGET_INCLUDE
+#define HWY_TARGET_INCLUDE "engine/tile_kernels.cpp"
+#include <hwy/foreach_target.h>  // IWYU pragma: keep
+#include <hwy/highway.h>
+
+HWY_BEFORE_NAMESPACE();
+namespace wc {
+namespace HWY_NAMESPACE {
+namespace hn = hwy::HWY_NAMESPACE;
+
+// Mask bits of one vector of lanes, as the low bits of a uint64.
+template <class D, class M>
+HWY_INLINE uint64_t mask_bits(D d, M m) {
+    uint8_t bytes[8] = {0};
+    hn::StoreMaskBits(d, m, bytes);
+    uint64_t bits;
+    std::memcpy(&bits, bytes, 8);
+    const size_t n = hn::Lanes(d);
+    return n >= 64 ? bits : bits & ((uint64_t(1) << n) - 1);
+}
+
+void RasterTriangle(const SetupTriangle& tri, uint32_t id, const TileRegion& tile, float* depth, uint32_t* ids,
+                    RasterCounts& counts) {
+    const hn::ScalableTag<int32_t> di;
+    const hn::ScalableTag<float> df;
+    const size_t N = hn::Lanes(di);
+    const detail::LocalBounds lb = detail::local_bounds(tri, tile);
+    if (lb.empty()) return;
+    const auto iota = hn::Iota(di, 0);
+    const auto seven = hn::Set(di, 7);
+    const auto id_v = hn::BitCast(df, hn::Set(di, int32_t(id)));
+    const auto z0 = hn::Set(df, tri.z0), zdx = hn::Set(df, tri.z_dx), zdy = hn::Set(df, tri.z_dy);
+    const auto minus_one = hn::Set(df, -1.0f);
+    constexpr int64_t kInt32Safe = int64_t(1) << 27;  // 14 steps of this stay inside int32
+    for (int by = lb.ly0 >> 3; by <= lb.ly1 >> 3; ++by)
+        for (int bx = lb.lx0 >> 3; bx <= lb.lx1 >> 3; ++bx) {
+            const int X0 = tile.x0 + bx * kBlockSize, Y0 = tile.y0 + by * kBlockSize;
+            ++counts.blocks;
+            // Per edge: reject, accept, or evaluate per pixel in int32 (exact: the edge crosses the
+            // block, so its values span less than 14 steps).
+            int64_t e0[3];
+            bool partial[3];
+            bool rejected = false, wide = false;
+            for (int k = 0; k < 3; ++k) {
+                int64_t a = tri.a[k], b = tri.b[k];
+                e0[k] = a * X0 + b * Y0 + tri.c[k];
+                int64_t lo = e0[k] + std::min<int64_t>(0, 7 * a) + std::min<int64_t>(0, 7 * b);
+                int64_t hi = e0[k] + std::max<int64_t>(0, 7 * a) + std::max<int64_t>(0, 7 * b);
+                rejected |= hi < 0;
+                partial[k] = lo < 0;
+                wide |= partial[k] && (std::llabs(a) > kInt32Safe || std::llabs(b) > kInt32Safe);
+            }
+            if (rejected) continue;
+            uint64_t wide_mask = ~uint64_t(0);
+            if (wide) wide_mask = block_coverage(tri, X0, Y0);  // huge triangle's edge: int64 reference
+            // Highway 1.0 has only Gt/Lt for integers: the bounds are widened by one.
+            const auto c0 = hn::Set(di, lb.lx0 - bx * kBlockSize - 1), c1 = hn::Set(di, lb.lx1 - bx * kBlockSize + 1);
+            const auto r0 = hn::Set(di, lb.ly0 - by * kBlockSize - 1), r1 = hn::Set(di, lb.ly1 - by * kBlockSize + 1);
+            const auto ox = hn::Set(di, X0 - tri.min_x), oy = hn::Set(di, Y0 - tri.min_y);
+            float* dblock = depth + (by * kBlocksPerTile + bx) * 64;
+            float* iblock = reinterpret_cast<float*>(ids) + (by * kBlocksPerTile + bx) * 64;
+            for (size_t j = 0; j < 64; j += N) {
+                const auto p = hn::Add(iota, hn::Set(di, int32_t(j)));
+                const auto col = hn::And(p, seven), row = hn::ShiftRight<3>(p);
+                auto m = hn::And(hn::And(hn::Gt(col, c0), hn::Lt(col, c1)), hn::And(hn::Gt(row, r0), hn::Lt(row, r1)));
+                if (wide) {
+                    uint8_t bits[8];
+                    const uint64_t lanes = wide_mask >> j;
+                    std::memcpy(bits, &lanes, 8);
+                    m = hn::And(m, hn::LoadMaskBits(di, bits));
+                } else {
+                    for (int k = 0; k < 3; ++k) {
+                        if (!partial[k]) continue;
+                        const auto e = hn::Add(hn::Add(hn::Set(di, int32_t(e0[k])), hn::Mul(hn::Set(di, int32_t(tri.a[k])), col)),
+                                               hn::Mul(hn::Set(di, int32_t(tri.b[k])), row));
+                        m = hn::And(m, hn::Gt(e, hn::Set(di, -1)));
+                    }
+                }
+                const size_t covered = hn::CountTrue(di, m);
+                if (covered == 0) continue;
+                counts.covered += covered;
+                const auto fx = hn::ConvertTo(df, hn::Add(ox, col)), fy = hn::ConvertTo(df, hn::Add(oy, row));
+                const auto z = hn::Add(hn::Add(z0, hn::Mul(zdx, fx)), hn::Mul(zdy, fy));
+                const auto old = hn::LoadU(df, dblock + j);
+                const auto mf = hn::RebindMask(df, m);
+                const auto pass = hn::And(mf, hn::And(hn::Lt(z, old), hn::Ge(z, minus_one)));
+                hn::StoreU(hn::IfThenElse(pass, z, old), df, dblock + j);
+                hn::StoreU(hn::IfThenElse(pass, id_v, hn::LoadU(df, iblock + j)), df, iblock + j);
+            }
+        }
+}
+
+// Perspective-correct source barycentrics, the vector twin of pixel_bary.
+template <class DF, class VF>
+HWY_INLINE void VecBary(DF df, const SetupTriangle& t, VF fx, VF fy, VF& b0, VF& b1, VF& b2) {
+    const auto l1 = hn::Add(hn::Add(hn::Set(df, t.l1_0), hn::Mul(hn::Set(df, t.l1_dx), fx)), hn::Mul(hn::Set(df, t.l1_dy), fy));
+    const auto l2 = hn::Add(hn::Add(hn::Set(df, t.l2_0), hn::Mul(hn::Set(df, t.l2_dx), fx)), hn::Mul(hn::Set(df, t.l2_dy), fy));
+    const auto l0 = hn::Sub(hn::Sub(hn::Set(df, 1.0f), l1), l2);
+    const auto q0 = hn::Mul(l0, hn::Set(df, t.inv_w[0]));
+    const auto q1 = hn::Mul(l1, hn::Set(df, t.inv_w[1]));
+    const auto q2 = hn::Mul(l2, hn::Set(df, t.inv_w[2]));
+    const auto s = hn::Add(hn::Add(q0, q1), q2);
+    const auto ok = hn::Gt(hn::Abs(s), hn::Set(df, FLT_MIN));
+    const auto r = hn::Div(hn::Set(df, 1.0f), s);
+    b0 = hn::IfThenElse(ok, hn::Mul(q0, r), l0);
+    b1 = hn::IfThenElse(ok, hn::Mul(q1, r), l1);
+    b2 = hn::IfThenElse(ok, hn::Mul(q2, r), l2);
+    if (t.clipped) {
+        const glm::vec3* S = t.source_bary;
+        const auto c0 = hn::Add(hn::Add(hn::Mul(b0, hn::Set(df, S[0].x)), hn::Mul(b1, hn::Set(df, S[1].x))), hn::Mul(b2, hn::Set(df, S[2].x)));
+        const auto c1 = hn::Add(hn::Add(hn::Mul(b0, hn::Set(df, S[0].y)), hn::Mul(b1, hn::Set(df, S[1].y))), hn::Mul(b2, hn::Set(df, S[2].y)));
+        const auto c2 = hn::Add(hn::Add(hn::Mul(b0, hn::Set(df, S[0].z)), hn::Mul(b1, hn::Set(df, S[1].z))), hn::Mul(b2, hn::Set(df, S[2].z)));
+        b0 = c0, b1 = c1, b2 = c2;
+    }
+}
+
+template <class DF, class VF>
+HWY_INLINE VF VecLerp3(DF df, VF b0, VF b1, VF b2, float a0, float a1, float a2) {
+    return hn::Add(hn::Add(hn::Mul(b0, hn::Set(df, a0)), hn::Mul(b1, hn::Set(df, a1))), hn::Mul(b2, hn::Set(df, a2)));
+}
+
+void GatherTriangle(const wc::GatherTriangle& g, uint32_t id, const TileRegion& tile, const uint32_t* ids,
+                    GatherBatch& batch, GatherCounts& counts) {
+    const hn::ScalableTag<int32_t> di;
+    const hn::ScalableTag<float> df;
+    const size_t N = hn::Lanes(di);
+    const SetupTriangle& t = *g.setup;
+    const detail::LocalBounds lb = detail::local_bounds(t, tile);
+    if (lb.empty()) return;
+    const auto iota = hn::Iota(di, 0);
+    const auto seven = hn::Set(di, 7);
+    const auto id_v = hn::Set(di, int32_t(id));
+    const auto one = hn::Set(df, 1.0f);
+    for (int by = lb.ly0 >> 3; by <= lb.ly1 >> 3; ++by)
+        for (int bx = lb.lx0 >> 3; bx <= lb.lx1 >> 3; ++bx) {
+            const int block = by * kBlocksPerTile + bx;
+            const int32_t* iblock = reinterpret_cast<const int32_t*>(ids) + block * 64;
+            const auto ox = hn::Set(di, tile.x0 + bx * kBlockSize - t.min_x);
+            const auto oy = hn::Set(di, tile.y0 + by * kBlockSize - t.min_y);
+            uint64_t visible = 0;
+            for (size_t j = 0; j < 64; j += N) {
+                const auto m = hn::Eq(hn::LoadU(di, iblock + j), id_v);
+                if (hn::AllFalse(di, m)) continue;
+                visible |= mask_bits(di, m) << j;
+                const auto p = hn::Add(iota, hn::Set(di, int32_t(j)));
+                const auto fx = hn::ConvertTo(df, hn::Add(ox, hn::And(p, seven)));
+                const auto fy = hn::ConvertTo(df, hn::Add(oy, hn::ShiftRight<3>(p)));
+                hn::Vec<decltype(df)> b0, b1, b2;
+                VecBary(df, t, fx, fy, b0, b1, b2);
+                const auto mf = hn::RebindMask(df, m);
+                const uint32_t k = batch.count;
+                const auto u = VecLerp3(df, b0, b1, b2, g.uv[0][0], g.uv[1][0], g.uv[2][0]);
+                const auto v = VecLerp3(df, b0, b1, b2, g.uv[0][1], g.uv[1][1], g.uv[2][1]);
+                hn::CompressStore(u, mf, df, batch.u + k);
+                hn::CompressStore(v, mf, df, batch.v + k);
+                hn::CompressStore(VecLerp3(df, b0, b1, b2, g.p[0][0], g.p[1][0], g.p[2][0]), mf, df, batch.px + k);
+                hn::CompressStore(VecLerp3(df, b0, b1, b2, g.p[0][1], g.p[1][1], g.p[2][1]), mf, df, batch.py + k);
+                hn::CompressStore(VecLerp3(df, b0, b1, b2, g.p[0][2], g.p[1][2], g.p[2][2]), mf, df, batch.pz + k);
+                hn::CompressStore(VecLerp3(df, b0, b1, b2, g.n[0][0], g.n[1][0], g.n[2][0]), mf, df, batch.nx + k);
+                hn::CompressStore(VecLerp3(df, b0, b1, b2, g.n[0][1], g.n[1][1], g.n[2][1]), mf, df, batch.ny + k);
+                hn::CompressStore(VecLerp3(df, b0, b1, b2, g.n[0][2], g.n[1][2], g.n[2][2]), mf, df, batch.nz + k);
+                hn::CompressStore(hn::Sub(hn::Set(df, g.camera[0]), VecLerp3(df, b0, b1, b2, g.wp[0][0], g.wp[1][0], g.wp[2][0])), mf, df, batch.vx + k);
+                hn::CompressStore(hn::Sub(hn::Set(df, g.camera[1]), VecLerp3(df, b0, b1, b2, g.wp[0][1], g.wp[1][1], g.wp[2][1])), mf, df, batch.vy + k);
+                hn::CompressStore(hn::Sub(hn::Set(df, g.camera[2]), VecLerp3(df, b0, b1, b2, g.wp[0][2], g.wp[1][2], g.wp[2][2])), mf, df, batch.vz + k);
+                if (g.derivatives) {
+                    hn::Vec<decltype(df)> x0, x1, x2, y0, y1, y2;
+                    VecBary(df, t, hn::Add(fx, one), fy, x0, x1, x2);
+                    VecBary(df, t, fx, hn::Add(fy, one), y0, y1, y2);
+                    hn::CompressStore(hn::Sub(VecLerp3(df, x0, x1, x2, g.uv[0][0], g.uv[1][0], g.uv[2][0]), u), mf, df, batch.dudx + k);
+                    hn::CompressStore(hn::Sub(VecLerp3(df, x0, x1, x2, g.uv[0][1], g.uv[1][1], g.uv[2][1]), v), mf, df, batch.dvdx + k);
+                    hn::CompressStore(hn::Sub(VecLerp3(df, y0, y1, y2, g.uv[0][0], g.uv[1][0], g.uv[2][0]), u), mf, df, batch.dudy + k);
+                    hn::CompressStore(hn::Sub(VecLerp3(df, y0, y1, y2, g.uv[0][1], g.uv[1][1], g.uv[2][1]), v), mf, df, batch.dvdy + k);
+                }
+                const size_t n = hn::CompressStore(hn::Add(p, hn::Set(di, block * 64)), m, di,
+                                                   reinterpret_cast<int32_t*>(batch.pixel) + k);
+                batch.count += uint32_t(n);
+            }
+            const int n = std::popcount(visible);
+            counts.shaded += n;
+            counts.helpers += 4 * detail::quads_touched(visible) - n;
+        }
+}
+
+}  // namespace HWY_NAMESPACE
+}  // namespace wc
+HWY_AFTER_NAMESPACE();
+
+#if HWY_ONCE
+namespace wc {
+HWY_EXPORT(RasterTriangle);
+HWY_EXPORT(GatherTriangle);
+
+void raster_triangle(const SetupTriangle& tri, uint32_t id, const TileRegion& tile, float* depth, uint32_t* ids,
+                     RasterCounts& counts) {
+    HWY_DYNAMIC_DISPATCH(RasterTriangle)(tri, id, tile, depth, ids, counts);
+}
+
+void gather_triangle(const GatherTriangle& g, uint32_t id, const TileRegion& tile, const uint32_t* ids,
+                     GatherBatch& batch, GatherCounts& counts) {
+    HWY_DYNAMIC_DISPATCH(GatherTriangle)(g, id, tile, ids, batch, counts);
+}
+}  // namespace wc
+#endif

@@ -1,0 +1,81 @@
+// Per-tile kernels of the rasterizer: visibility (coverage, depth test, triangle ids) and the
+// gather of visible pixels into structure-of-arrays shading batches. Each has a plain scalar
+// reference (`*_reference`) and a Highway SIMD version with dynamic dispatch; both compute the
+// same formulas in the same order, so they give the same bits (tested on every target).
+#pragma once
+
+#include "engine/raster.h"
+
+#include <cstdint>
+
+namespace wc {
+
+inline constexpr int kTilePixels = kTileSize * kTileSize;
+
+// Tile buffers are block-major: an 8x8 block's 64 pixels are contiguous, rows of 8.
+inline int tile_pixel_index(int lx, int ly) {
+    return ((ly >> 3) * kBlocksPerTile + (lx >> 3)) * 64 + (ly & 7) * 8 + (lx & 7);
+}
+
+struct TileRegion {
+    int x0, y0;          // tile origin in pixels
+    int width, height;   // tile size (smaller at the image's right and bottom edges)
+};
+
+inline constexpr uint32_t kNoTriangle = 0xffffffffu;
+
+struct RasterCounts {
+    uint64_t blocks = 0;   // 8x8 blocks whose coverage was evaluated
+    uint64_t covered = 0;  // fragments inside the triangle (before the depth test)
+};
+
+// Rasterizes one triangle into the tile: every covered pixel with z < depth and z >= -1 takes
+// depth z and id `id` (depth test LESS, visibility buffer).
+void raster_triangle_reference(const SetupTriangle& tri, uint32_t id, const TileRegion& tile, float* depth,
+                               uint32_t* ids, RasterCounts& counts);
+void raster_triangle(const SetupTriangle& tri, uint32_t id, const TileRegion& tile, float* depth, uint32_t* ids,
+                     RasterCounts& counts);
+
+// What the gather needs of one triangle: its screen planes and its source vertices' attributes.
+struct GatherTriangle {
+    const SetupTriangle* setup;
+    float uv[3][2];   // TEXCOORD_0 of the source vertices
+    float p[3][3];    // object-space position (noise domain)
+    float n[3][3];    // world normal (already flipped for back faces)
+    float wp[3][3];   // world position
+    float camera[3];  // camera position, for the view vector
+    bool derivatives; // compute uv derivatives (textured materials)
+};
+
+// Structure-of-arrays batch of visible pixels. Arrays are padded so SIMD stores may write a
+// whole vector past `count`.
+struct GatherBatch {
+    static constexpr uint32_t kCapacity = kTilePixels;
+    static constexpr uint32_t kPad = 64;
+    uint32_t count = 0;
+    alignas(64) float u[kCapacity + kPad], v[kCapacity + kPad];
+    alignas(64) float px[kCapacity + kPad], py[kCapacity + kPad], pz[kCapacity + kPad];
+    alignas(64) float nx[kCapacity + kPad], ny[kCapacity + kPad], nz[kCapacity + kPad];
+    alignas(64) float vx[kCapacity + kPad], vy[kCapacity + kPad], vz[kCapacity + kPad];
+    alignas(64) float dudx[kCapacity + kPad], dvdx[kCapacity + kPad], dudy[kCapacity + kPad],
+        dvdy[kCapacity + kPad];
+    alignas(64) uint32_t pixel[kCapacity + kPad];  // tile pixel index (block-major)
+};
+
+struct GatherCounts {
+    uint64_t shaded = 0;   // visible pixels appended
+    uint64_t helpers = 0;  // 2x2 quad lanes the triangle touches but does not own
+};
+
+// Appends the pixels of the tile whose id is `id` and that lie in the triangle's bounds to the
+// batch, with perspective-correct attributes (and uv derivatives, from the same planes at
+// x + 1 and y + 1, when asked). The caller guarantees room for the bounds' pixels.
+void gather_triangle_reference(const GatherTriangle& tri, uint32_t id, const TileRegion& tile, const uint32_t* ids,
+                               GatherBatch& batch, GatherCounts& counts);
+void gather_triangle(const GatherTriangle& tri, uint32_t id, const TileRegion& tile, const uint32_t* ids,
+                     GatherBatch& batch, GatherCounts& counts);
+
+// Number of pixels of the triangle's bounds inside the tile (an upper bound of what it appends).
+uint32_t bounds_pixels_in_tile(const SetupTriangle& tri, const TileRegion& tile);
+
+}  // namespace wc
