@@ -26,6 +26,8 @@ void add_scene_options(CLI::App& command, SceneOptions& o) {
     command.add_option("--threads", o.threads, "Worker threads (0: all cores)")->capture_default_str();
     command.add_option("--mode", o.mode, "Shading mode: analytic (spec) or wetmask (debug view of M)")
         ->capture_default_str();
+    command.add_option("--kernels", o.kernels, "Per-pixel kernels: simd (default) or reference (plain scalar spec)")
+        ->capture_default_str();
     command.add_option("--set", o.set, "Override a wet parameter, NAME=VALUE (vectors: a,b,c); repeatable");
     command.add_option("--wet", o.wet, "Make the named material wet (\"all\": every material); repeatable");
 }
@@ -54,6 +56,7 @@ Prepared prepare(const SceneOptions& o) {
     if (o.threads < 0) fail("--threads must be >= 0");
     p.settings.threads = o.threads;
     if (!parse_shading_mode(o.mode, p.settings.mode)) fail("--mode " + o.mode + ": expected analytic or wetmask");
+    if (!parse_kernel_path(o.kernels, p.settings.kernels)) fail("--kernels " + o.kernels + ": expected simd or reference");
     p.scene = o.path.empty() ? make_default_scene() : load_gltf(o.path);
     make_materials_wet(p.scene, o.wet);
     apply_wet_overrides(p.scene, o.set);

@@ -17,6 +17,7 @@ struct SceneOptions {
     std::string size = "1280x720";
     int threads = 0;
     std::string mode = "analytic";
+    std::string kernels = "simd";
     std::vector<std::string> set;  // NAME=VALUE wet overrides
     std::vector<std::string> wet;  // material names to make wet ("all")
 };

@@ -2,6 +2,7 @@
 
 #include "engine/error.h"
 #include "engine/raster.h"
+#include "engine/tile_kernels.h"
 #include "material/brdf.h"
 #include "material/shade.h"
 #include "material/wet_mask.h"
@@ -17,6 +18,7 @@
 
 #include <algorithm>
 #include <array>
+#include <chrono>
 #include <cmath>
 #include <cstring>
 
@@ -28,6 +30,17 @@ const char* shading_mode_name(ShadingMode mode) {
         case ShadingMode::WetMask: return "wetmask";
     }
     return "?";
+}
+
+const char* kernel_path_name(KernelPath path) { return path == KernelPath::Simd ? "simd" : "reference"; }
+
+bool parse_kernel_path(const std::string& text, KernelPath& path) {
+    for (KernelPath p : {KernelPath::Simd, KernelPath::Reference})
+        if (text == kernel_path_name(p)) {
+            path = p;
+            return true;
+        }
+    return false;
 }
 
 bool parse_shading_mode(const std::string& text, ShadingMode& mode) {
@@ -85,12 +98,27 @@ namespace {
 // Source triangles are processed in chunks of this many; each chunk owns its setup output and
 // bin entries, which are merged in chunk order so binning does not depend on scheduling.
 constexpr uint32_t kTrianglesPerChunk = 2048;
-constexpr int kTilePixels = kTileSize * kTileSize;
+
+using Clock = std::chrono::steady_clock;
+double ms_since(Clock::time_point start) {
+    return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+}
+
+// Per-vertex outcodes, computed once by the vertex stage.
+enum : uint16_t {
+    kOutRight = 1, kOutLeft = 2, kOutTop = 4, kOutBottom = 8, kOutNear = 16, kOutFar = 32,  // frustum
+    kOutGuard = 64,      // outside the guard band: needs clipping
+    kOutNonFinite = 128  // NaN or Inf position
+};
+constexpr uint16_t kFrustumBits = kOutRight | kOutLeft | kOutTop | kOutBottom | kOutNear | kOutFar;
+constexpr uint16_t kClipBits = kOutNear | kOutFar | kOutGuard;
 
 struct InstanceVertices {
     std::vector<glm::vec4> clip;
     std::vector<glm::vec3> world_position;
     std::vector<glm::vec3> world_normal;
+    std::vector<ScreenVertex> screen;  // valid where the outcode has no kClipBits
+    std::vector<uint16_t> outcode;
 };
 
 struct BinnedTriangle {
@@ -108,18 +136,21 @@ struct Chunk {
 
 // Per-thread scratch of the tile stage, sized once for a full tile.
 struct TileScratch {
-    std::array<float, kTilePixels> depth;
-    std::array<const BinnedTriangle*, kTilePixels> visible;
-    // Shading batch, structure of arrays, grouped by material (counting sort).
-    struct Batch {
-        std::array<float, kTilePixels> u, v, px, py, pz, nx, ny, nz, vx, vy, vz, br, bg, bb;
-        std::array<float, kTilePixels> dudx, dvdx, dudy, dvdy;
-        std::array<float, kTilePixels> out_r, out_g, out_b, out_mask;
-        std::array<uint32_t, kTilePixels> pixel;  // index in the tile
+    alignas(64) float depth[kTilePixels];
+    alignas(64) uint32_t ids[kTilePixels];  // index into the tile's bin list, or kNoTriangle
+    std::vector<uint8_t> seen;              // per bin entry: owns at least one visible pixel
+    std::unique_ptr<GatherBatch> batch = std::make_unique<GatherBatch>();
+    int batch_material = -1;
+    // Shading inputs and outputs beside the gathered attributes.
+    struct Shade {
+        alignas(64) float br[GatherBatch::kCapacity + GatherBatch::kPad], bg[GatherBatch::kCapacity + GatherBatch::kPad],
+            bb[GatherBatch::kCapacity + GatherBatch::kPad];
+        alignas(64) float r[GatherBatch::kCapacity + GatherBatch::kPad], g[GatherBatch::kCapacity + GatherBatch::kPad],
+            b[GatherBatch::kCapacity + GatherBatch::kPad], mask[GatherBatch::kCapacity + GatherBatch::kPad];
     };
-    std::unique_ptr<Batch> batch = std::make_unique<Batch>();
-    std::vector<uint32_t> material_count, material_offset, material_fill;
+    std::unique_ptr<Shade> shade = std::make_unique<Shade>();
     FrameCounters counters;
+    double raster_ms = 0, gather_ms = 0, shade_ms = 0, write_ms = 0;
 };
 
 }  // namespace
@@ -130,18 +161,20 @@ struct Renderer::Impl {
     std::vector<uint32_t> instance_first_triangle;  // prefix sum of triangle counts
     uint32_t triangle_count = 0;
     std::vector<Chunk> chunks;
-    std::vector<uint32_t> tile_offsets;
+    std::vector<uint32_t> tile_offsets, tile_fill;
     std::vector<const BinnedTriangle*> tile_triangles;
     tbb::enumerable_thread_specific<TileScratch> scratch;
     std::unique_ptr<tbb::task_arena> arena;
     int arena_threads = -1;
 
     // Per-frame constants.
+    RenderSettings settings;
     glm::mat4 view_proj{1.0f};
     glm::vec3 camera_position{0.0f};
     AnalyticLighting lighting;
     std::vector<WetFrame> wet_frames;  // per material
     int tiles_x = 0, tiles_y = 0;
+    float guard_x = 1.0f, guard_y = 1.0f;
 
     explicit Impl(const Scene& s) : scene(s) {
         vertices.resize(scene.instances.size());
@@ -159,19 +192,18 @@ struct Renderer::Impl {
         }
     }
 
-    void prepare_frame(const RenderSettings& settings);
+    void prepare_frame();
     void vertex_stage();
-    void triangle_stage(Chunk& chunk, int width, int height);
+    void triangle_stage(Chunk& chunk);
     void merge_bins();
-    void tile_stage(int tile, const RenderSettings& settings, Frame& frame);
-    void shade_tile(TileScratch& s, int tile_x0, int tile_y0, int tile_w, int tile_h, const RenderSettings& settings,
-                    Frame& frame);
+    void tile_stage(int tile, Frame& frame);
+    void flush_batch(TileScratch& s, const TileRegion& region, Frame& frame);
 };
 
 Renderer::Renderer(const Scene& scene) : impl_(std::make_unique<Impl>(scene)) {}
 Renderer::~Renderer() = default;
 
-void Renderer::Impl::prepare_frame(const RenderSettings& settings) {
+void Renderer::Impl::prepare_frame() {
     float aspect = float(settings.width) / float(settings.height);
     Camera camera = scene.camera.present ? scene.camera : frame_scene_bounds(scene, aspect);
     glm::mat4 view = glm::inverse(camera.world);
@@ -207,6 +239,9 @@ void Renderer::Impl::prepare_frame(const RenderSettings& settings) {
 
     tiles_x = (settings.width + kTileSize - 1) / kTileSize;
     tiles_y = (settings.height + kTileSize - 1) / kTileSize;
+    // Guard band in NDC units: kGuardBandPixels from the centre on each axis.
+    guard_x = std::max(1.0f, kGuardBandPixels / (0.5f * float(settings.width)));
+    guard_y = std::max(1.0f, kGuardBandPixels / (0.5f * float(settings.height)));
 }
 
 void Renderer::Impl::vertex_stage() {
@@ -218,6 +253,8 @@ void Renderer::Impl::vertex_stage() {
         out.clip.resize(n);
         out.world_position.resize(n);
         out.world_normal.resize(n);
+        out.screen.resize(n);
+        out.outcode.resize(n);
         bool posed = !mesh.posed_positions.empty();
         glm::mat4 world = posed ? glm::mat4(1.0f) : inst.world;
         glm::mat3 normal_matrix = glm::inverseTranspose(glm::mat3(world));
@@ -226,22 +263,36 @@ void Renderer::Impl::vertex_stage() {
         tbb::parallel_for(tbb::blocked_range<size_t>(0, n, 4096), [&](const tbb::blocked_range<size_t>& r) {
             for (size_t k = r.begin(); k < r.end(); ++k) {
                 glm::vec4 wp = world * glm::vec4(pos[k], 1.0f);
+                glm::vec4 c = view_proj * wp;
                 out.world_position[k] = glm::vec3(wp);
-                out.clip[k] = view_proj * wp;
+                out.clip[k] = c;
                 out.world_normal[k] = normal_matrix * nrm[k];
+                uint16_t code = 0;
+                if (!(std::isfinite(c.x) && std::isfinite(c.y) && std::isfinite(c.z) && std::isfinite(c.w))) {
+                    out.outcode[k] = kOutNonFinite;
+                    continue;
+                }
+                code |= c.x > c.w ? kOutRight : 0;
+                code |= c.x < -c.w ? kOutLeft : 0;
+                code |= c.y > c.w ? kOutTop : 0;
+                code |= c.y < -c.w ? kOutBottom : 0;
+                code |= c.z < -c.w ? kOutNear : 0;
+                code |= c.z > c.w ? kOutFar : 0;
+                if (!(std::fabs(c.x) <= guard_x * c.w && std::fabs(c.y) <= guard_y * c.w)) code |= kOutGuard;
+                if (!(code & kClipBits) && !project_vertex(c, settings.width, settings.height, out.screen[k]))
+                    code |= kOutGuard;
+                out.outcode[k] = code;
             }
         });
     });
 }
 
-void Renderer::Impl::triangle_stage(Chunk& chunk, int width, int height) {
+void Renderer::Impl::triangle_stage(Chunk& chunk) {
     chunk.triangles.clear();
     chunk.bins.clear();
     chunk.counters = FrameCounters{};
     FrameCounters& cnt = chunk.counters;
-    // Guard band in NDC units: kGuardBandPixels from the centre on each axis.
-    float guard_x = std::max(1.0f, kGuardBandPixels / (0.5f * float(width)));
-    float guard_y = std::max(1.0f, kGuardBandPixels / (0.5f * float(height)));
+    const int width = settings.width, height = settings.height;
     uint32_t instance = uint32_t(std::upper_bound(instance_first_triangle.begin(), instance_first_triangle.end(),
                                                   chunk.first_triangle) -
                                  instance_first_triangle.begin()) -
@@ -249,52 +300,55 @@ void Renderer::Impl::triangle_stage(Chunk& chunk, int width, int height) {
     std::array<ClipVertex, kMaxClipVertices> poly;
     for (uint32_t g = chunk.first_triangle; g < chunk.first_triangle + chunk.triangle_count; ++g) {
         while (g >= instance_first_triangle[instance + 1]) ++instance;
-        const Instance& inst = scene.instances[instance];
-        const Mesh& mesh = scene.meshes[inst.mesh];
+        const Mesh& mesh = scene.meshes[scene.instances[instance].mesh];
         const Material& material = scene.materials[mesh.material];
         uint32_t t = g - instance_first_triangle[instance];
         const InstanceVertices& iv = vertices[instance];
-        std::array<glm::vec4, 3> clip = {iv.clip[mesh.indices[3 * t]], iv.clip[mesh.indices[3 * t + 1]],
-                                         iv.clip[mesh.indices[3 * t + 2]]};
+        const uint32_t i0 = mesh.indices[3 * t], i1 = mesh.indices[3 * t + 1], i2 = mesh.indices[3 * t + 2];
         ++cnt.triangles_in;
-        bool finite = true;
-        for (const glm::vec4& c : clip)
-            finite &= std::isfinite(c.x) && std::isfinite(c.y) && std::isfinite(c.z) && std::isfinite(c.w);
-        if (!finite) {
+        const uint16_t o0 = iv.outcode[i0], o1 = iv.outcode[i1], o2 = iv.outcode[i2];
+        if ((o0 | o1 | o2) & kOutNonFinite) {
             ++cnt.triangles_nonfinite;
             continue;
         }
-        if (outside_frustum(clip)) {
+        if (o0 & o1 & o2 & kFrustumBits) {  // all three outside one frustum plane
             ++cnt.triangles_culled;
             continue;
         }
-        CullMode cull = material.double_sided ? CullMode::None : CullMode::Back;
-        int count;
-        if (needs_clipping(clip, guard_x, guard_y)) {
-            ++cnt.triangles_clipped;
-            count = clip_triangle(clip, guard_x, guard_y, poly);
-        } else {
-            count = 3;
-            for (int i = 0; i < 3; ++i) {
-                poly[i].clip = clip[i];
-                poly[i].source_bary = glm::vec3(0.0f);
-                poly[i].source_bary[i] = 1.0f;
-            }
-        }
-        bool any = false;
-        for (int i = 1; i + 1 < count; ++i) {
-            BinnedTriangle bt;
-            if (!setup_triangle(poly[0], poly[i], poly[i + 1], width, height, cull, g, bt.setup)) continue;
-            any = true;
+        const CullMode cull = material.double_sided ? CullMode::None : CullMode::Back;
+        auto bin = [&](BinnedTriangle& bt) {
             bt.instance = instance;
             bt.mesh_triangle = t;
-            uint32_t index = uint32_t(chunk.triangles.size());
-            chunk.triangles.push_back(bt);
+            uint32_t index = uint32_t(&bt - chunk.triangles.data());
             ++cnt.triangles_setup;
             int tx0 = bt.setup.min_x / kTileSize, tx1 = bt.setup.max_x / kTileSize;
             int ty0 = bt.setup.min_y / kTileSize, ty1 = bt.setup.max_y / kTileSize;
             for (int ty = ty0; ty <= ty1; ++ty)
                 for (int tx = tx0; tx <= tx1; ++tx) chunk.bins.emplace_back(uint32_t(ty * tiles_x + tx), index);
+        };
+        if (!((o0 | o1 | o2) & kClipBits)) {
+            BinnedTriangle& bt = chunk.triangles.emplace_back();
+            if (setup_projected_triangle(iv.screen[i0], iv.screen[i1], iv.screen[i2], width, height, cull, g,
+                                         bt.setup)) {
+                bin(bt);
+            } else {
+                chunk.triangles.pop_back();
+                ++cnt.triangles_culled;
+            }
+            continue;
+        }
+        ++cnt.triangles_clipped;
+        std::array<glm::vec4, 3> clip = {iv.clip[i0], iv.clip[i1], iv.clip[i2]};
+        int count = clip_triangle(clip, guard_x, guard_y, poly);
+        bool any = false;
+        for (int i = 1; i + 1 < count; ++i) {
+            BinnedTriangle& bt = chunk.triangles.emplace_back();
+            if (setup_triangle(poly[0], poly[i], poly[i + 1], width, height, cull, g, bt.setup)) {
+                bin(bt);
+                any = true;
+            } else {
+                chunk.triangles.pop_back();
+            }
         }
         if (!any) ++cnt.triangles_culled;
     }
@@ -307,175 +361,159 @@ void Renderer::Impl::merge_bins() {
         for (const auto& [tile, index] : c.bins) ++tile_offsets[tile + 1];
     for (size_t t = 0; t < tile_count; ++t) tile_offsets[t + 1] += tile_offsets[t];
     tile_triangles.resize(tile_offsets.back());
-    std::vector<uint32_t> fill(tile_offsets.begin(), tile_offsets.end() - 1);
+    tile_fill.assign(tile_offsets.begin(), tile_offsets.end() - 1);
     for (const Chunk& c : chunks)  // chunk order, then triangle order: submission order per tile
-        for (const auto& [tile, index] : c.bins) tile_triangles[fill[tile]++] = &c.triangles[index];
+        for (const auto& [tile, index] : c.bins) tile_triangles[tile_fill[tile]++] = &c.triangles[index];
 }
 
-void Renderer::Impl::tile_stage(int tile, const RenderSettings& settings, Frame& frame) {
+void Renderer::Impl::tile_stage(int tile, Frame& frame) {
     TileScratch& s = scratch.local();
-    int tx = tile % tiles_x, ty = tile / tiles_x;
-    int x0 = tx * kTileSize, y0 = ty * kTileSize;
-    int tw = std::min(kTileSize, settings.width - x0), th = std::min(kTileSize, settings.height - y0);
-    s.depth.fill(1.0f);  // the far plane: depth test LESS against NDC z <= 1
-    s.visible.fill(nullptr);
-    uint32_t begin = tile_offsets[tile], end = tile_offsets[tile + 1];
-    if (begin != end) ++s.counters.tiles_touched;
-    for (uint32_t k = begin; k < end; ++k) {
-        const BinnedTriangle* bt = tile_triangles[k];
-        const SetupTriangle& tri = bt->setup;
-        int bx0 = std::max(tri.min_x, x0) - x0, bx1 = std::min(tri.max_x, x0 + tw - 1) - x0;
-        int by0 = std::max(tri.min_y, y0) - y0, by1 = std::min(tri.max_y, y0 + th - 1) - y0;
-        for (int by = by0 / kBlockSize; by <= by1 / kBlockSize; ++by)
-            for (int bx = bx0 / kBlockSize; bx <= bx1 / kBlockSize; ++bx) {
-                int px0 = x0 + bx * kBlockSize, py0 = y0 + by * kBlockSize;
-                uint64_t mask = block_coverage(tri, px0, py0);
-                ++s.counters.blocks_touched;
-                while (mask) {
-                    int bit = __builtin_ctzll(mask);
-                    mask &= mask - 1;
-                    int lx = bx * kBlockSize + (bit & 7), ly = by * kBlockSize + (bit >> 3);
-                    if (lx >= tw || ly >= th) continue;
-                    ++s.counters.covered_pixels;
-                    float z = triangle_depth(tri, x0 + lx, y0 + ly);
-                    int p = ly * kTileSize + lx;
-                    if (z < s.depth[p] && z >= -1.0f) {
-                        s.depth[p] = z;
-                        s.visible[p] = bt;
-                    }
-                }
+    const bool simd = settings.kernels == KernelPath::Simd;
+    const int tx = tile % tiles_x, ty = tile / tiles_x;
+    TileRegion region{tx * kTileSize, ty * kTileSize, 0, 0};
+    region.width = std::min(kTileSize, settings.width - region.x0);
+    region.height = std::min(kTileSize, settings.height - region.y0);
+    const uint32_t begin = tile_offsets[tile], count = tile_offsets[tile + 1] - begin;
+    const BinnedTriangle* const* bin = &tile_triangles[begin];
+
+    // Visibility: depth (far plane) and triangle ids, then every binned triangle.
+    auto start = Clock::now();
+    std::fill_n(s.depth, kTilePixels, 1.0f);
+    std::fill_n(s.ids, kTilePixels, kNoTriangle);
+    RasterCounts rc;
+    for (uint32_t k = 0; k < count; ++k) {
+        if (simd)
+            raster_triangle(bin[k]->setup, k, region, s.depth, s.ids, rc);
+        else
+            raster_triangle_reference(bin[k]->setup, k, region, s.depth, s.ids, rc);
+    }
+    s.counters.tiles_touched += count > 0;
+    s.counters.blocks_touched += rc.blocks;
+    s.counters.covered_pixels += rc.covered;
+    s.seen.assign(count, 0);
+    for (int p = 0; p < kTilePixels; ++p)
+        if (s.ids[p] != kNoTriangle) s.seen[s.ids[p]] = 1;
+    s.raster_ms += ms_since(start);
+
+    // Gather the visible pixels of each triangle that owns some, batched per material.
+    GatherCounts gc;
+    const auto gather_start = Clock::now();
+    const double flushed_before = s.shade_ms + s.write_ms;
+    GatherBatch& batch = *s.batch;
+    batch.count = 0;
+    s.batch_material = -1;
+    for (uint32_t k = 0; k < count; ++k) {
+        if (!s.seen[k]) continue;
+        const BinnedTriangle& bt = *bin[k];
+        const Mesh& mesh = scene.meshes[scene.instances[bt.instance].mesh];
+        const InstanceVertices& iv = vertices[bt.instance];
+        const int material = mesh.material;
+        if (material != s.batch_material ||
+            batch.count + bounds_pixels_in_tile(bt.setup, region) > GatherBatch::kCapacity) {
+            flush_batch(s, region, frame);
+            s.batch_material = material;
+        }
+        GatherTriangle g;
+        g.setup = &bt.setup;
+        const uint32_t* idx = &mesh.indices[3 * bt.mesh_triangle];
+        const float sign = bt.setup.back_facing ? -1.0f : 1.0f;  // glTF: back faces use -n
+        for (int v = 0; v < 3; ++v) {
+            const uint32_t i = idx[v];
+            g.uv[v][0] = mesh.uvs[i].x, g.uv[v][1] = mesh.uvs[i].y;
+            for (int c = 0; c < 3; ++c) {
+                g.p[v][c] = mesh.positions[i][c];
+                g.n[v][c] = sign * iv.world_normal[i][c];
+                g.wp[v][c] = iv.world_position[i][c];
+            }
+        }
+        g.camera[0] = camera_position.x, g.camera[1] = camera_position.y, g.camera[2] = camera_position.z;
+        g.derivatives = scene.materials[material].base_color.texture >= 0;
+        if (simd)
+            gather_triangle(g, k, region, s.ids, batch, gc);
+        else
+            gather_triangle_reference(g, k, region, s.ids, batch, gc);
+    }
+    flush_batch(s, region, frame);
+    // Flushes inside the loop are shading and writing time, timed there.
+    s.gather_ms += ms_since(gather_start) - (s.shade_ms + s.write_ms - flushed_before);
+    s.counters.helper_pixels += gc.helpers;
+
+    // Where nothing was drawn: the flat ambient colour.
+    auto w_start = Clock::now();
+    const glm::vec3 background = lighting.ambient_radiance;
+    for (int ly = 0; ly < region.height; ++ly) {
+        float* row = &frame.rgb[(size_t(region.y0 + ly) * settings.width + region.x0) * 3];
+        for (int lx = 0; lx < region.width; ++lx)
+            if (s.ids[tile_pixel_index(lx, ly)] == kNoTriangle) {
+                row[3 * lx + 0] = background.r;
+                row[3 * lx + 1] = background.g;
+                row[3 * lx + 2] = background.b;
             }
     }
-    shade_tile(s, x0, y0, tw, th, settings, frame);
+    s.write_ms += ms_since(w_start);
 }
 
-void Renderer::Impl::shade_tile(TileScratch& s, int x0, int y0, int tw, int th, const RenderSettings& settings,
-                                Frame& frame) {
-    size_t material_count = scene.materials.size();
-    s.material_count.assign(material_count, 0);
-    for (int ly = 0; ly < th; ++ly)
-        for (int lx = 0; lx < tw; ++lx)
-            if (const BinnedTriangle* bt = s.visible[ly * kTileSize + lx])
-                ++s.material_count[scene.meshes[scene.instances[bt->instance].mesh].material];
-    s.material_offset.assign(material_count + 1, 0);
-    for (size_t m = 0; m < material_count; ++m) s.material_offset[m + 1] = s.material_offset[m] + s.material_count[m];
-    s.material_fill.assign(s.material_offset.begin(), s.material_offset.end() - 1);
-    TileScratch::Batch& b = *s.batch;
-
-    // Gather: walk 2x2 quads; for each triangle visible in a quad, interpolate its attributes at
-    // all four lanes (helpers extrapolate the triangle's planes) to get uv derivatives.
-    for (int qy = 0; qy < th; qy += 2)
-        for (int qx = 0; qx < tw; qx += 2) {
-            const BinnedTriangle* lanes[4];
-            for (int l = 0; l < 4; ++l) {
-                int lx = qx + (l & 1), ly = qy + (l >> 1);
-                lanes[l] = (lx < tw && ly < th) ? s.visible[ly * kTileSize + lx] : nullptr;
-            }
-            for (int l = 0; l < 4; ++l) {
-                const BinnedTriangle* bt = lanes[l];
-                if (!bt) continue;
-                bool first = true;
-                for (int e = 0; e < l; ++e) first &= lanes[e] != bt;
-                if (!first) continue;
-                const Instance& inst = scene.instances[bt->instance];
-                const Mesh& mesh = scene.meshes[inst.mesh];
-                const InstanceVertices& iv = vertices[bt->instance];
-                const uint32_t* idx = &mesh.indices[3 * bt->mesh_triangle];
-                glm::vec2 uv[4];
-                glm::vec3 bary[4];
-                for (int q = 0; q < 4; ++q) {
-                    glm::vec3 lambda = screen_barycentrics(bt->setup, x0 + qx + (q & 1), y0 + qy + (q >> 1));
-                    bary[q] = source_barycentrics(bt->setup, lambda);
-                    uv[q] = bary[q].x * mesh.uvs[idx[0]] + bary[q].y * mesh.uvs[idx[1]] + bary[q].z * mesh.uvs[idx[2]];
-                    if (lanes[q] != bt) ++s.counters.helper_pixels;
-                }
-                // Coarse derivatives, one per quad, as GPUs compute them.
-                glm::vec2 duv_dx = uv[1] - uv[0], duv_dy = uv[2] - uv[0];
-                int material = mesh.material;
-                const glm::vec4& factor = scene.materials[material].base_color_factor;
-                for (int q = 0; q < 4; ++q) {
-                    if (lanes[q] != bt) continue;
-                    uint32_t slot = s.material_fill[material]++;
-                    const glm::vec3& w = bary[q];
-                    glm::vec3 p = w.x * mesh.positions[idx[0]] + w.y * mesh.positions[idx[1]] +
-                                  w.z * mesh.positions[idx[2]];
-                    glm::vec3 n = w.x * iv.world_normal[idx[0]] + w.y * iv.world_normal[idx[1]] +
-                                  w.z * iv.world_normal[idx[2]];
-                    if (bt->setup.back_facing) n = -n;  // glTF: back faces of double-sided use -n
-                    glm::vec3 wp = w.x * iv.world_position[idx[0]] + w.y * iv.world_position[idx[1]] +
-                                   w.z * iv.world_position[idx[2]];
-                    glm::vec3 to_eye = camera_position - wp;
-                    b.u[slot] = uv[q].x;
-                    b.v[slot] = uv[q].y;
-                    b.px[slot] = p.x, b.py[slot] = p.y, b.pz[slot] = p.z;
-                    b.nx[slot] = n.x, b.ny[slot] = n.y, b.nz[slot] = n.z;
-                    b.vx[slot] = to_eye.x, b.vy[slot] = to_eye.y, b.vz[slot] = to_eye.z;
-                    b.br[slot] = factor.r, b.bg[slot] = factor.g, b.bb[slot] = factor.b;
-                    b.dudx[slot] = duv_dx.x, b.dvdx[slot] = duv_dx.y;
-                    b.dudy[slot] = duv_dy.x, b.dvdy[slot] = duv_dy.y;
-                    b.pixel[slot] = uint32_t((qy + (q >> 1)) * kTileSize + qx + (q & 1));
-                }
-            }
-        }
-
-    // Shade each material's contiguous range with its batch kernel.
-    for (size_t m = 0; m < material_count; ++m) {
-        uint32_t first = s.material_offset[m], count = s.material_count[m];
-        if (count == 0) continue;
-        const Material& mat = scene.materials[m];
-        if (mat.base_color.texture >= 0)
-            sample_texture_batch(scene.textures[mat.base_color.texture], mat.base_color, count, &b.u[first],
-                                 &b.v[first], &b.dudx[first], &b.dvdx[first], &b.dudy[first], &b.dvdy[first],
-                                 &b.br[first], &b.bg[first], &b.bb[first]);
-        ShadeInputs in;
-        in.count = count;
-        in.u = &b.u[first], in.v = &b.v[first];
-        in.px = &b.px[first], in.py = &b.py[first], in.pz = &b.pz[first];
-        in.nx = &b.nx[first], in.ny = &b.ny[first], in.nz = &b.nz[first];
-        in.vx = &b.vx[first], in.vy = &b.vy[first], in.vz = &b.vz[first];
-        in.br = &b.br[first], in.bg = &b.bg[first], in.bb = &b.bb[first];
-        ShadeOutputs out{&b.out_r[first], &b.out_g[first], &b.out_b[first], &b.out_mask[first]};
-        if (mat.wet) {
-            shade_wet_batch(mat.wet_params, wet_frames[m], lighting, in, out);
-            s.counters.wet_material_pixels += count;
-            for (uint32_t k = 0; k < count; ++k) s.counters.wet_pixels += b.out_mask[first + k] > 0.0f;
-        } else {
-            DryParams dry{mat.roughness, mat.specular, 1.0f, 1.0f};
-            shade_dry_batch(dry, lighting, in, out);
-            std::fill_n(&b.out_mask[first], count, 0.0f);
-        }
-        s.counters.shaded_pixels += count;
+void Renderer::Impl::flush_batch(TileScratch& s, const TileRegion& region, Frame& frame) {
+    GatherBatch& b = *s.batch;
+    const uint32_t n = b.count;
+    if (n == 0 || s.batch_material < 0) {
+        b.count = 0;
+        return;
     }
-
-    // Write the tile: shaded pixels, and the flat ambient colour where nothing was drawn.
-    const glm::vec3 background = lighting.ambient_radiance;
-    for (int ly = 0; ly < th; ++ly) {
-        float* row = &frame.rgb[(size_t(y0 + ly) * settings.width + x0) * 3];
-        for (int lx = 0; lx < tw; ++lx) {
-            row[3 * lx + 0] = background.r;
-            row[3 * lx + 1] = background.g;
-            row[3 * lx + 2] = background.b;
-        }
+    auto start = Clock::now();
+    TileScratch::Shade& sh = *s.shade;
+    const Material& mat = scene.materials[s.batch_material];
+    std::fill_n(sh.br, n, mat.base_color_factor.r);
+    std::fill_n(sh.bg, n, mat.base_color_factor.g);
+    std::fill_n(sh.bb, n, mat.base_color_factor.b);
+    if (mat.base_color.texture >= 0)
+        sample_texture_batch(scene.textures[mat.base_color.texture], mat.base_color, n, b.u, b.v, b.dudx, b.dvdx,
+                             b.dudy, b.dvdy, sh.br, sh.bg, sh.bb);
+    ShadeInputs in;
+    in.count = n;
+    in.u = b.u, in.v = b.v;
+    in.px = b.px, in.py = b.py, in.pz = b.pz;
+    in.nx = b.nx, in.ny = b.ny, in.nz = b.nz;
+    in.vx = b.vx, in.vy = b.vy, in.vz = b.vz;
+    in.br = sh.br, in.bg = sh.bg, in.bb = sh.bb;
+    ShadeOutputs out{sh.r, sh.g, sh.b, sh.mask};
+    if (mat.wet) {
+        shade_wet_batch(mat.wet_params, wet_frames[s.batch_material], lighting, in, out);
+        s.counters.wet_material_pixels += n;
+        for (uint32_t k = 0; k < n; ++k) s.counters.wet_pixels += sh.mask[k] > 0.0f;
+    } else {
+        DryParams dry{mat.roughness, mat.specular, 1.0f, 1.0f};
+        shade_dry_batch(dry, lighting, in, out);
     }
-    uint32_t total = s.material_offset[material_count];
-    for (uint32_t k = 0; k < total; ++k) {
-        uint32_t p = b.pixel[k];
-        float* px = &frame.rgb[(size_t(y0 + int(p / kTileSize)) * settings.width + x0 + int(p % kTileSize)) * 3];
-        if (settings.mode == ShadingMode::WetMask) {
-            px[0] = b.out_mask[k] > 0.0f ? 1.0f : 0.0f;
-            px[1] = b.out_mask[k];
+    s.counters.shaded_pixels += n;
+    s.shade_ms += ms_since(start);
+
+    auto w_start = Clock::now();
+    const bool wetmask = settings.mode == ShadingMode::WetMask;
+    for (uint32_t k = 0; k < n; ++k) {
+        const uint32_t p = b.pixel[k];
+        const int block = int(p >> 6), lx = (block % kBlocksPerTile) * kBlockSize + int(p & 7),
+                  ly = (block / kBlocksPerTile) * kBlockSize + int((p >> 3) & 7);
+        float* px = &frame.rgb[(size_t(region.y0 + ly) * settings.width + region.x0 + lx) * 3];
+        if (wetmask) {
+            const float m = mat.wet ? sh.mask[k] : 0.0f;
+            px[0] = m > 0.0f ? 1.0f : 0.0f;
+            px[1] = m;
             px[2] = 0.0f;
         } else {
-            px[0] = b.out_r[k];
-            px[1] = b.out_g[k];
-            px[2] = b.out_b[k];
+            px[0] = sh.r[k];
+            px[1] = sh.g[k];
+            px[2] = sh.b[k];
         }
     }
+    s.write_ms += ms_since(w_start);
+    b.count = 0;
 }
 
 void Renderer::render(const RenderSettings& settings, Frame& frame) {
     validate_settings(settings);
     Impl& im = *impl_;
+    auto frame_start = Clock::now();
     int threads = settings.threads > 0 ? settings.threads : tbb::info::default_concurrency();
     // TBB caps workers at the core count unless told otherwise; a user asking for more threads
     // (oversubscription, or the determinism tests) gets them.
@@ -485,18 +523,31 @@ void Renderer::render(const RenderSettings& settings, Frame& frame) {
         im.arena = std::make_unique<tbb::task_arena>(threads);
         im.arena_threads = threads;
     }
+    im.settings = settings;
     frame.width = settings.width;
     frame.height = settings.height;
     frame.exposure = im.scene.exposure;
     frame.rgb.resize(size_t(settings.width) * settings.height * 3);
-    im.prepare_frame(settings);
-    for (TileScratch& s : im.scratch) s.counters = FrameCounters{};
+    im.prepare_frame();
+    for (TileScratch& s : im.scratch) {
+        s.counters = FrameCounters{};
+        s.raster_ms = s.gather_ms = s.shade_ms = s.write_ms = 0;
+    }
+    FrameTimings& tm = frame.timings;
+    tm = FrameTimings{};
     im.arena->execute([&] {
+        auto t = Clock::now();
         im.vertex_stage();
-        tbb::parallel_for(size_t(0), im.chunks.size(),
-                          [&](size_t c) { im.triangle_stage(im.chunks[c], settings.width, settings.height); });
+        tm.vertex_ms = ms_since(t);
+        t = Clock::now();
+        tbb::parallel_for(size_t(0), im.chunks.size(), [&](size_t c) { im.triangle_stage(im.chunks[c]); });
+        tm.setup_bin_ms = ms_since(t);
+        t = Clock::now();
         im.merge_bins();
-        tbb::parallel_for(0, im.tiles_x * im.tiles_y, [&](int tile) { im.tile_stage(tile, settings, frame); });
+        tm.merge_ms = ms_since(t);
+        t = Clock::now();
+        tbb::parallel_for(0, im.tiles_x * im.tiles_y, [&](int tile) { im.tile_stage(tile, frame); });
+        tm.tiles_ms = ms_since(t);
     });
     FrameCounters total;
     auto add = [&total](const FrameCounters& c) {
@@ -517,8 +568,15 @@ void Renderer::render(const RenderSettings& settings, Frame& frame) {
         add(c.counters);
         total.bin_entries += c.bins.size();
     }
-    for (const TileScratch& s : im.scratch) add(s.counters);
+    for (const TileScratch& s : im.scratch) {
+        add(s.counters);
+        tm.raster_thread_ms += s.raster_ms;
+        tm.gather_thread_ms += s.gather_ms;
+        tm.shade_thread_ms += s.shade_ms;
+        tm.write_thread_ms += s.write_ms;
+    }
     frame.counters = total;
+    tm.total_ms = ms_since(frame_start);
 }
 
 }  // namespace wc

@@ -18,12 +18,20 @@ enum class ShadingMode {
 const char* shading_mode_name(ShadingMode mode);
 bool parse_shading_mode(const std::string& text, ShadingMode& mode);
 
+// Which implementation of the per-pixel kernels runs: the plain scalar references (the
+// readable spec) or the SIMD versions (Highway, dynamic dispatch). Both give the same image
+// within the tolerance the tests state.
+enum class KernelPath { Simd, Reference };
+const char* kernel_path_name(KernelPath path);
+bool parse_kernel_path(const std::string& text, KernelPath& path);
+
 struct RenderSettings {
     int width = 1280;
     int height = 720;
     int threads = 0;    // 0: every core the machine has
     double time = 0.3;  // wet animation time t (spec 2.2)
     ShadingMode mode = ShadingMode::Analytic;
+    KernelPath kernels = KernelPath::Simd;
 };
 
 // Deterministic work counters of one frame (identical for any thread count).
@@ -43,12 +51,21 @@ struct FrameCounters {
     uint64_t wet_pixels = 0;          // of those, pixels with M > 0
 };
 
+// Wall time of each stage of one frame, in milliseconds. The front-end stages are timed as a
+// whole; the per-tile stages are the sum over worker threads of time spent in each, so
+// `raster + gather + shade + write` relates to `tiles` by the thread count.
+struct FrameTimings {
+    double vertex_ms = 0, setup_bin_ms = 0, merge_ms = 0, tiles_ms = 0, total_ms = 0;
+    double raster_thread_ms = 0, gather_thread_ms = 0, shade_thread_ms = 0, write_thread_ms = 0;
+};
+
 // A rendered frame: linear radiance (before exposure), RGB interleaved, rows top to bottom.
 struct Frame {
     int width = 0, height = 0;
     float exposure = 1.0f;
     std::vector<float> rgb;
     FrameCounters counters;
+    FrameTimings timings;
 };
 
 // Draws one scene repeatedly; keeps its buffers between frames (no per-frame allocation once
