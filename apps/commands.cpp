@@ -10,6 +10,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -141,6 +142,53 @@ int run_animate(const AnimateOptions& o) {
     }
     if (tty) std::fprintf(stderr, "\n");
     std::printf("wrote %d frames (%d..%d of %d) to %s\n", count, first, last, o.frames, o.out_dir.c_str());
+    return 0;
+}
+
+int run_bench(const BenchOptions& o) {
+    if (o.time) check_time("--time", *o.time);
+    if (o.frames < 1) fail("--frames must be >= 1");
+    if (o.warmup < 0) fail("--warmup must be >= 0");
+    Prepared p = prepare(o.scene);
+    if (o.time) p.settings.time = *o.time;
+    Renderer renderer(p.scene);
+    Frame frame;
+    for (int i = 0; i < o.warmup; ++i) renderer.render(p.settings, frame);
+    // A frame is timed as the peer times it: from its start to the finished framebuffer
+    // (scene loading and file output excluded).
+    std::vector<double> ms;
+    std::vector<FrameTimings> stages;
+    for (int i = 0; i < o.frames; ++i) {
+        auto start = std::chrono::steady_clock::now();
+        renderer.render(p.settings, frame);
+        ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
+        stages.push_back(frame.timings);
+    }
+    std::vector<double> sorted = ms;
+    std::sort(sorted.begin(), sorted.end());
+    double median = sorted.size() % 2 ? sorted[sorted.size() / 2]
+                                      : 0.5 * (sorted[sorted.size() / 2 - 1] + sorted[sorted.size() / 2]);
+    const FrameCounters& c = frame.counters;
+    std::printf("median_ms=%.3f min_ms=%.3f frames=%d threads=%d size=%dx%d mode=%s kernels=%s shaded_px=%llu "
+                "ns_per_shaded_px=%.2f\n",
+                median, sorted.front(), o.frames, p.settings.threads, p.settings.width, p.settings.height,
+                shading_mode_name(p.settings.mode), kernel_path_name(p.settings.kernels),
+                (unsigned long long)c.shaded_pixels, median * 1e6 / double(std::max<uint64_t>(1, c.shaded_pixels)));
+    if (o.stages) {
+        // Per-stage medians over the timed frames.
+        auto med = [&](double FrameTimings::*field) {
+            std::vector<double> v;
+            for (const FrameTimings& t : stages) v.push_back(t.*field);
+            std::sort(v.begin(), v.end());
+            return v[v.size() / 2];
+        };
+        std::printf("stages_ms vertex=%.3f setup_bin=%.3f merge=%.3f tiles=%.3f | thread_ms raster=%.3f gather=%.3f "
+                    "shade=%.3f write=%.3f\n",
+                    med(&FrameTimings::vertex_ms), med(&FrameTimings::setup_bin_ms), med(&FrameTimings::merge_ms),
+                    med(&FrameTimings::tiles_ms), med(&FrameTimings::raster_thread_ms),
+                    med(&FrameTimings::gather_thread_ms), med(&FrameTimings::shade_thread_ms),
+                    med(&FrameTimings::write_thread_ms));
+    }
     return 0;
 }
 

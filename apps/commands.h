@@ -38,6 +38,14 @@ struct AnimateOptions {
     std::optional<int> first, last;
 };
 
+struct BenchOptions {
+    SceneOptions scene;
+    std::optional<double> time;
+    int frames = 30;
+    int warmup = 3;
+    bool stages = false;
+};
+
 struct EvalOptions {
     std::vector<std::string> set;
     std::string precision = "float";
@@ -46,5 +54,6 @@ struct EvalOptions {
 int run_render(const RenderOptions& options);
 int run_animate(const AnimateOptions& options);
 int run_eval(const EvalOptions& options);
+int run_bench(const BenchOptions& options);
 
 }  // namespace wc::app

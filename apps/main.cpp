@@ -39,6 +39,14 @@ int main(int argc, char** argv) {
         ->check(CLI::IsMember({"float", "double"}))
         ->capture_default_str();
 
+    wc::app::BenchOptions bench_opts;
+    CLI::App* bench = app.add_subcommand("bench", "Time frames of a scene (median and min ms per frame)");
+    wc::app::add_scene_options(*bench, bench_opts.scene);
+    bench->add_option("--time", bench_opts.time, "Wet animation time t (default: the scene's, else 0.3)");
+    bench->add_option("--frames", bench_opts.frames, "Timed frames")->capture_default_str();
+    bench->add_option("--warmup", bench_opts.warmup, "Untimed frames first")->capture_default_str();
+    bench->add_flag("--stages", bench_opts.stages, "Also print per-stage medians");
+
     try {
         app.parse(argc, argv);
     } catch (const CLI::CallForHelp& e) {
@@ -55,6 +63,7 @@ int main(int argc, char** argv) {
         if (*render) return wc::app::run_render(render_opts);
         if (*animate) return wc::app::run_animate(animate_opts);
         if (*eval) return wc::app::run_eval(eval_opts);
+        if (*bench) return wc::app::run_bench(bench_opts);
     } catch (const wc::Error& e) {
         std::fprintf(stderr, "wetcloth: %s\n", e.what());
         return 1;
