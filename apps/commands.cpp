@@ -29,6 +29,7 @@ void add_scene_options(CLI::App& command, SceneOptions& o) {
         ->capture_default_str();
     command.add_option("--kernels", o.kernels, "Per-pixel kernels: simd (default) or reference (plain scalar spec)")
         ->capture_default_str();
+    command.add_option("--grid", o.grid, "Built-in scene only: cloth grid quads per side (default 160)");
     command.add_option("--set", o.set, "Override a wet parameter, NAME=VALUE (vectors: a,b,c); repeatable");
     command.add_option("--wet", o.wet, "Make the named material wet (\"all\": every material); repeatable");
 }
@@ -58,7 +59,8 @@ Prepared prepare(const SceneOptions& o) {
     p.settings.threads = o.threads;
     if (!parse_shading_mode(o.mode, p.settings.mode)) fail("--mode " + o.mode + ": expected analytic or wetmask");
     if (!parse_kernel_path(o.kernels, p.settings.kernels)) fail("--kernels " + o.kernels + ": expected simd or reference");
-    p.scene = o.path.empty() ? make_default_scene() : load_gltf(o.path);
+    if (o.grid && !o.path.empty()) fail("--grid applies to the built-in scene only, not to " + o.path);
+    p.scene = o.path.empty() ? make_default_scene(o.grid.value_or(kDefaultClothQuads)) : load_gltf(o.path);
     make_materials_wet(p.scene, o.wet);
     apply_wet_overrides(p.scene, o.set);
     p.settings.time = p.scene.time.value_or(0.3);

@@ -18,6 +18,7 @@ struct SceneOptions {
     int threads = 0;
     std::string mode = "analytic";
     std::string kernels = "simd";
+    std::optional<int> grid;       // built-in scene's cloth quads per side
     std::vector<std::string> set;  // NAME=VALUE wet overrides
     std::vector<std::string> wet;  // material names to make wet ("all")
 };

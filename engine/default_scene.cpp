@@ -1,5 +1,6 @@
 // The built-in scene: a 2 m square of wet cotton draped over a sphere on a ground plane, seen
 // from the bench camera under a sun and a cool ambient. Everything is made in code.
+#include "engine/error.h"
 #include "engine/scene.h"
 
 #include <glm/geometric.hpp>
@@ -8,6 +9,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
 
 namespace wc {
 
@@ -22,7 +24,6 @@ constexpr float kClearance = 0.015f;  // cloth thickness above the form
 constexpr float kContact = 0.30f;     // radius where the cloth leaves the form
 constexpr float kSettle = 0.98f;      // radius where it reaches the ground
 constexpr float kGroundRest = 0.004f; // height of cloth lying on the ground
-constexpr int kClothQuads = 160;
 
 float smoothstep(float e0, float e1, float x) {
     const float t = std::clamp((x - e0) / (e1 - e0), 0.0f, 1.0f);
@@ -59,8 +60,8 @@ float cloth_height(float x, float z) {
     return h + amplitude * (0.7f * a * a + 0.3f * b * b);
 }
 
-Mesh make_cloth() {
-    const int n = kClothQuads, row = n + 1;
+Mesh make_cloth(int quads) {
+    const int n = quads, row = n + 1;
     const float step = 2.0f / n;
     Mesh mesh;
     mesh.name = "cloth";
@@ -137,7 +138,9 @@ Mesh make_ground() {
 
 }  // namespace
 
-Scene make_default_scene() {
+Scene make_default_scene(int cloth_quads) {
+    if (cloth_quads < 1 || cloth_quads > kMaxClothQuads)
+        fail("--grid " + std::to_string(cloth_quads) + ": the cloth grid must have 1.." + std::to_string(kMaxClothQuads) + " quads a side");
     Scene scene;
     scene.source = "<built-in>";
 
@@ -158,7 +161,7 @@ Scene make_default_scene() {
     ground.roughness = 1.0f;
     scene.materials = {cloth, form, ground};
 
-    scene.meshes = {make_cloth(), make_form(), make_ground()};
+    scene.meshes = {make_cloth(cloth_quads), make_form(), make_ground()};
     for (int i = 0; i < 3; ++i) {
         scene.meshes[static_cast<size_t>(i)].material = i;
         scene.instances.push_back({i, glm::mat4(1.0f), scene.meshes[static_cast<size_t>(i)].name});

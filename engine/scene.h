@@ -88,7 +88,11 @@ struct Scene {
 Scene load_gltf(const std::string& path);
 
 // The built-in default scene (no files): cloth draped on a form, a ground, a sun and ambient.
-Scene make_default_scene();
+// `cloth_quads` sets the cloth grid's quads per side (the same shape at any tessellation, for
+// the triangle-count scaling benchmark); 1..kMaxClothQuads, else wc::Error.
+inline constexpr int kDefaultClothQuads = 160;
+inline constexpr int kMaxClothQuads = 2048;
+Scene make_default_scene(int cloth_quads = kDefaultClothQuads);
 
 // A camera that frames the world bounds of the scene for the given aspect ratio.
 Camera frame_scene_bounds(const Scene& scene, float aspect);

@@ -69,7 +69,10 @@ void RasterTriangle(const SetupTriangle& tri, uint32_t id, const TileRegion& til
             const auto ox = hn::Set(di, X0 - tri.min_x), oy = hn::Set(di, Y0 - tri.min_y);
             float* dblock = depth + (by * kBlocksPerTile + bx) * 64;
             float* iblock = reinterpret_cast<float*>(ids) + (by * kBlocksPerTile + bx) * 64;
-            for (size_t j = 0; j < 64; j += N) {
+            // Only the vectors holding the bounds' rows of this block.
+            const size_t row_first = size_t(std::max(lb.ly0 - by * kBlockSize, 0));
+            const size_t row_last = size_t(std::min(lb.ly1 - by * kBlockSize, kBlockSize - 1));
+            for (size_t j = row_first * 8 / N * N; j < row_last * 8 + 8; j += N) {
                 const auto p = hn::Add(iota, hn::Set(di, int32_t(j)));
                 const auto col = hn::And(p, seven), row = hn::ShiftRight<3>(p);
                 auto m = hn::And(hn::And(hn::Gt(col, c0), hn::Lt(col, c1)), hn::And(hn::Gt(row, r0), hn::Lt(row, r1)));
@@ -148,7 +151,9 @@ void GatherTriangle(const wc::GatherTriangle& g, uint32_t id, const TileRegion& 
             const auto ox = hn::Set(di, tile.x0 + bx * kBlockSize - t.min_x);
             const auto oy = hn::Set(di, tile.y0 + by * kBlockSize - t.min_y);
             uint64_t visible = 0;
-            for (size_t j = 0; j < 64; j += N) {
+            const size_t row_first = size_t(std::max(lb.ly0 - by * kBlockSize, 0));
+            const size_t row_last = size_t(std::min(lb.ly1 - by * kBlockSize, kBlockSize - 1));
+            for (size_t j = row_first * 8 / N * N; j < row_last * 8 + 8; j += N) {
                 const auto m = hn::Eq(hn::LoadU(di, iblock + j), id_v);
                 if (hn::AllFalse(di, m)) continue;
                 visible |= mask_bits(di, m) << j;
