@@ -171,11 +171,11 @@ int run_bench(const BenchOptions& o) {
     double median = sorted.size() % 2 ? sorted[sorted.size() / 2]
                                       : 0.5 * (sorted[sorted.size() / 2 - 1] + sorted[sorted.size() / 2]);
     const FrameCounters& c = frame.counters;
-    std::printf("median_ms=%.3f min_ms=%.3f frames=%d threads=%d size=%dx%d mode=%s kernels=%s shaded_px=%llu "
-                "ns_per_shaded_px=%.2f\n",
+    std::printf("median_ms=%.3f min_ms=%.3f frames=%d threads=%d size=%dx%d mode=%s kernels=%s triangles=%llu "
+                "shaded_px=%llu ns_per_shaded_px=%.2f\n",
                 median, sorted.front(), o.frames, p.settings.threads, p.settings.width, p.settings.height,
                 shading_mode_name(p.settings.mode), kernel_path_name(p.settings.kernels),
-                (unsigned long long)c.shaded_pixels, median * 1e6 / double(std::max<uint64_t>(1, c.shaded_pixels)));
+                (unsigned long long)c.triangles_in, (unsigned long long)c.shaded_pixels, median * 1e6 / double(std::max<uint64_t>(1, c.shaded_pixels)));
     if (o.stages) {
         // Per-stage medians over the timed frames.
         auto med = [&](double FrameTimings::*field) {

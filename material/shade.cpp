@@ -12,13 +12,22 @@ namespace wc {
 
 namespace {
 
-// A squared length below this (|x| < 1e-15), or one that is NaN or overflows, has no usable
-// direction and takes the fallback.
+// Squared lengths in (kMinLength2, FLT_MAX] are normalized directly. Outside that range the
+// square underflowed or overflowed (|x| below about 1e-15 or above 1.8e19, e.g. normals of an
+// instance scaled by 1e20 or 1e-20) though the vector may still have a direction: it is first
+// divided by its largest component. Only a zero, NaN or infinite vector has no direction and
+// takes the fallback.
 constexpr float kMinLength2 = 1.0e-30f;
 
 inline bool normalize_into(float x, float y, float z, glm::vec3& out) {
-    const float length2 = (x * x + y * y) + z * z;
-    if (!(length2 > kMinLength2 && length2 <= std::numeric_limits<float>::max())) return false;
+    float length2 = (x * x + y * y) + z * z;
+    if (!(length2 > kMinLength2 && length2 <= std::numeric_limits<float>::max())) {
+        const float largest = std::max(std::fabs(x), std::max(std::fabs(y), std::fabs(z)));
+        if (!(largest > 0.0f && largest <= std::numeric_limits<float>::max())) return false;
+        x /= largest, y /= largest, z /= largest;
+        length2 = (x * x + y * y) + z * z;  // in [1, 3] unless a component was NaN
+        if (!(length2 >= 1.0f && length2 <= 3.0f)) return false;
+    }
     const float inv_length = 1.0f / std::sqrt(length2);
     out = glm::vec3(x * inv_length, y * inv_length, z * inv_length);
     return true;

@@ -44,8 +44,7 @@ def main():
     print("| cloth grid | triangles | median ms | ns / shaded px |\n|---|---|---|---|")
     for grid in [32, 64, 128, 256, 512]:
         r = bench(args.wetcloth, args, "--grid", str(grid), "--threads", th)
-        tris = 2 * grid * grid + 4032 + 2  # cloth + form + ground
-        print("| %d | %d | %s | %s |" % (grid, tris, r["median_ms"], r["ns_per_shaded_px"]))
+        print("| %d | %s | %s | %s |" % (grid, r["triangles"], r["median_ms"], r["ns_per_shaded_px"]))
 
     print("\n### Threads (bench scene, 1280x720)\n")
     print("| threads | median ms | speed-up over 1 |\n|---|---|---|")
