@@ -1,0 +1,111 @@
+// SIMD batch kernels of Perlin's Improved Noise (spec "Noise") and of the rainprint mask
+// (paper 2.1-2.2, spec 2.1-2.2), chosen at run time for the CPU (Highway dynamic dispatch).
+//
+// Contract: every noise kernel gives the bits of the scalar float reference in noise.h for
+// every input (NaN, infinity and |x| >= 2^24 included) on every target, except that a zero
+// result may come back as -0 where the reference gives +0 (or the other way round): the
+// reference's `gx x + gy y + gz z` with a zero gradient component adds a signed zero that the
+// kernels do not always reproduce. Compare with ==, not memcmp. The mask kernels give the
+// bits of the scalar references in wet_mask.h, except where the static term's exponent is
+// f == 2 (a stated 1-ulp budget, see static_term_batch).
+//
+// This header carries no SIMD types: it is the porting unit's public face (material/ depends
+// only on GLM-level maths and Highway, and only the .cpp files see Highway).
+#pragma once
+
+#include "material/wet_mask.h"
+#include "material/wet_params.h"
+
+#include <cstddef>
+#include <cstdint>
+#include <string_view>
+#include <vector>
+
+namespace wc {
+
+// --- Noise -----------------------------------------------------------------------------------
+
+// out[k] = noise3(x[k], y[k], z[k]). Any n (0 included), any alignment; out may alias none of
+// the inputs.
+void noise3_batch_simd(const float* x, const float* y, const float* z, float* out, size_t n);
+
+// out[k] = noise3_lattice(ix, iy, iz, x[k], y[k], z[k]): one integer lattice offset for the
+// whole batch (the moving term's F_a s t split by make_wet_frame), added in integers mod 256.
+void noise3_lattice_batch_simd(int32_t ix, int32_t iy, int32_t iz, const float* x, const float* y,
+                               const float* z, float* out, size_t n);
+
+// The z = 0 slice used by the mask (spec 2.1): out[k] = noise3(x[k], y[k], 0). It skips the
+// four z = 1 corners (their weight fade(0) is exactly 0), about half the work of noise3.
+void noise2_slice_simd(const float* x, const float* y, float* out, size_t n);
+
+// --- Mask kernels over a shading batch (structure of arrays) -------------------------------
+
+// out[k] = mask_D(params, (u[k], v[k]))  (spec 2.1; bit-exact).
+void mask_D_batch(const WetParams& params, const float* u, const float* v, float* out, size_t n);
+
+// out[k] = moving_term(params, frame, p[k]) = n01(F_a (p + s t))  (paper 2.2; bit-exact).
+void moving_term_batch(const WetParams& params, const WetFrame& frame, const float* px,
+                       const float* py, const float* pz, float* out, size_t n);
+
+// out[k] = static_term(params, p[k]) = n01(F_a p)^f  (paper 2.2).
+// The reference calls powf. For f == 2 this kernel squares instead (x * x, correctly rounded),
+// and glibc's powf(x, 2) is not always correctly rounded (its bound is 0.82 ulp): the two
+// differ by exactly 1 ulp for about 0.04% of x in [0, 1] (measured exhaustively, glibc 2.36).
+// Budget: |out - static_term| <= 1 ulp for f == 2. Every other f calls powf per lane and is
+// bit-exact (slower; the static term may be precomputed, spec 2.2).
+void static_term_batch(const WetParams& params, const float* px, const float* py, const float* pz,
+                       float* out, size_t n);
+
+// out[k] = w_P(t) = (t + moving) - static at p[k]  (paper 2.2): mask_threshold of the two
+// terms above, so it inherits static_term_batch's budget (bit-exact except where the static
+// term's 1-ulp difference moves w by one rounding step).
+void mask_threshold_batch(const WetParams& params, const WetFrame& frame, const float* px,
+                          const float* py, const float* pz, float* out, size_t n);
+
+// out[k] = M = mask_M(D(uv[k]), w_P(t) at p[k])  (paper 2.1-2.2), fused. Bit-exact where the
+// threshold is; where the 1-ulp static-term difference moves w across D, M switches between
+// 0 and 1 - D (only when D is within an ulp or two of w, i.e. exactly on a print's edge).
+void mask_M_batch(const WetParams& params, const WetFrame& frame, const float* u, const float* v,
+                  const float* px, const float* py, const float* pz, float* out, size_t n);
+
+// --- Targets ---------------------------------------------------------------------------------
+
+// One instruction-set target compiled into these kernels and runnable on this CPU.
+struct SimdTarget {
+    int64_t id = 0;            // Highway target bit (HWY_AVX3_DL, HWY_SSE4, ...)
+    const char* name = "";     // "AVX3_DL", "AVX3", "AVX2", "SSE4", "SSSE3", "SCALAR", ...
+    int vector_bits = 0;       // width of a float vector: 512, 256, 128; 32 for SCALAR
+    const char* lookup = "";   // how the permutation is looked up on this target
+};
+
+// The targets this build has and this CPU runs, best first (what dispatch would pick first).
+// Not affected by an active ScopedSimdTarget.
+const std::vector<SimdTarget>& supported_simd_targets();
+
+// The target the kernels dispatch to now (the best one, or the one a ScopedSimdTarget forces).
+SimdTarget active_simd_target();
+
+// The supported target with this name (case-sensitive, as in SimdTarget::name), or null.
+const SimdTarget* find_simd_target(std::string_view name);
+
+// The best supported target whose vectors are at most max_bits wide (for a 128-bit device
+// model: best_simd_target_up_to(128)); the SCALAR fallback if none is.
+SimdTarget best_simd_target_up_to(int max_bits);
+
+// Forces dispatch to one supported target for the object's lifetime, then restores what was
+// in force before (scopes nest). It wraps hwy::SetSupportedTargetsForTest, which is
+// process-wide: it redirects every Highway kernel of the process (engine's included), and it
+// must not run while another thread is inside a dispatched kernel. For tests, benchmarks and
+// device models, not for production threads.
+class ScopedSimdTarget {
+public:
+    explicit ScopedSimdTarget(const SimdTarget& target);
+    ~ScopedSimdTarget();
+    ScopedSimdTarget(const ScopedSimdTarget&) = delete;
+    ScopedSimdTarget& operator=(const ScopedSimdTarget&) = delete;
+
+private:
+    int64_t previous_;
+};
+
+}  // namespace wc
