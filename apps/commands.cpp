@@ -16,6 +16,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <memory>
 #include <sstream>
 #include <unistd.h>
 
@@ -92,6 +93,9 @@ std::string summary(const Frame& f, double t, double ms) {
 
 int run_render(const RenderOptions& o) {
     if (o.time) check_time("--time", *o.time);
+    // Refuse unwritable outputs before any work or any folder is made.
+    if (!o.out.empty()) check_image_path(o.out);
+    if (!o.linear_out.empty()) check_image_path(o.linear_out);
     Prepared p = prepare(o.scene);
     if (o.time) p.settings.time = *o.time;
     Renderer renderer(p.scene);
@@ -99,15 +103,22 @@ int run_render(const RenderOptions& o) {
     auto start = std::chrono::steady_clock::now();
     renderer.render(p.settings, frame);
     double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-    if (!o.out.empty()) {
-        ensure_parent_folder(o.out);
-        write_srgb_image(o.out, frame);
+    // Both files are staged and renamed into place only once both are written.
+    std::vector<std::unique_ptr<StagedImage>> staged;
+    std::string written;
+    for (const std::string* path : {&o.out, &o.linear_out}) {
+        if (path->empty()) continue;
+        ensure_parent_folder(*path);
+        staged.push_back(std::make_unique<StagedImage>(*path));
+        if (path == &o.out)
+            staged.back()->write_srgb(frame);
+        else
+            staged.back()->write_linear(frame);
+        written += (written.empty() ? "" : ", ") + *path;
     }
-    if (!o.linear_out.empty()) {
-        ensure_parent_folder(o.linear_out);
-        write_linear_image(o.linear_out, frame);
-    }
-    std::printf("wrote %s: %s\n", o.out.c_str(), summary(frame, p.settings.time, ms).c_str());
+    for (auto& image : staged) image->commit();
+    std::printf("%s: %s\n", written.empty() ? "rendered (no file written)" : ("wrote " + written).c_str(),
+                summary(frame, p.settings.time, ms).c_str());
     return 0;
 }
 
@@ -196,8 +207,10 @@ int run_bench(const BenchOptions& o) {
 
 namespace {
 
-// Splits one CSV line into fields; returns false on a malformed number.
+// Splits one CSV line into fields; returns false on a malformed number or a wrong field count
+// (an empty field, trailing commas included, is malformed).
 bool parse_csv_numbers(const std::string& line, double* values, int expected) {
+    if (std::count(line.begin(), line.end(), ',') != expected - 1) return false;
     std::istringstream s(line);
     std::string field;
     int n = 0;

@@ -6,7 +6,20 @@
 #include <CLI/CLI.hpp>
 
 #include <cstdio>
+#include <cstring>
 #include <exception>
+#include <string>
+
+namespace {
+
+// Error messages quote the user's text; a newline in it must not split the one-line message.
+void print_error(const std::string& message, const char* suffix = "") {
+    std::string line;
+    for (char c : message) line += (c == '\n' || c == '\r') ? std::string("\\n") : std::string(1, c);
+    std::fprintf(stderr, "wetcloth: %s%s\n", line.c_str(), suffix);
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
     CLI::App app{"wetcloth: a CPU tile rasterizer for rain-wet cloth (Kwon, Kim, Lee).\n"
@@ -47,6 +60,15 @@ int main(int argc, char** argv) {
     bench->add_option("--warmup", bench_opts.warmup, "Untimed frames first")->capture_default_str();
     bench->add_flag("--stages", bench_opts.stages, "Also print per-stage medians");
 
+    // CLI11 reports an unknown command word only as "a subcommand is required": name it.
+    if (argc > 1 && argv[1][0] != '-') {
+        bool known = false;
+        for (const CLI::App* command : app.get_subcommands({})) known |= command->get_name() == argv[1];
+        if (!known) {
+            print_error(std::string("unknown command '") + argv[1] + "'", " (commands: render, animate, eval, bench; see --help)");
+            return 2;
+        }
+    }
     try {
         app.parse(argc, argv);
     } catch (const CLI::CallForHelp& e) {
@@ -54,8 +76,7 @@ int main(int argc, char** argv) {
     } catch (const CLI::CallForAllHelp& e) {
         return app.exit(e);
     } catch (const CLI::ParseError& e) {
-        std::string message = e.what();
-        std::fprintf(stderr, "wetcloth: %s (see --help)\n", message.c_str());
+        print_error(e.what(), " (see --help)");
         return 2;
     }
 
@@ -65,13 +86,13 @@ int main(int argc, char** argv) {
         if (*eval) return wc::app::run_eval(eval_opts);
         if (*bench) return wc::app::run_bench(bench_opts);
     } catch (const wc::Error& e) {
-        std::fprintf(stderr, "wetcloth: %s\n", e.what());
+        print_error(e.what());
         return 1;
     } catch (const std::bad_alloc&) {
-        std::fprintf(stderr, "wetcloth: out of memory\n");
+        print_error("out of memory");
         return 1;
     } catch (const std::exception& e) {
-        std::fprintf(stderr, "wetcloth: %s\n", e.what());
+        print_error(e.what());
         return 1;
     }
     return 2;

@@ -13,35 +13,63 @@
 namespace wc {
 
 namespace {
-
 namespace fs = std::filesystem;
+}  // namespace
 
-// Writes pixels to `path` through a temporary file in the same folder, renamed on success.
-void write_atomically(const std::string& path, int width, int height, OIIO::TypeDesc type, const void* pixels) {
-    fs::path target(path);
-    std::string ext = target.extension().string();
-    fs::path tmp = target.parent_path() / ("." + target.stem().string() + ".tmp" + std::to_string(::getpid()) + ext);
+namespace {
+
+void write_pixels(const std::string& path, const std::string& file, int width, int height, OIIO::TypeDesc type,
+                  const void* pixels) {
     auto out = OIIO::ImageOutput::create(path);
     if (!out) fail(path + ": cannot write images of this type (" + OIIO::geterror() + ")");
     OIIO::ImageSpec spec(width, height, 3, type);
     if (type == OIIO::TypeDesc::FLOAT) spec.attribute("compression", "zip");
-    if (!out->open(tmp.string(), spec) || !out->write_image(type, pixels)) {
-        std::string why = out->geterror();
-        out.reset();
-        std::error_code ec;
-        fs::remove(tmp, ec);
-        fail(path + ": cannot write image (" + why + ")");
-    }
-    out->close();
-    std::error_code ec;
-    fs::rename(tmp, target, ec);
-    if (ec) {
-        fs::remove(tmp, ec);
-        fail(path + ": cannot write image (" + ec.message() + ")");
-    }
+    if (!out->open(file, spec) || !out->write_image(type, pixels) || !out->close())
+        fail(path + ": cannot write image (" + out->geterror() + ")");
 }
 
 }  // namespace
+
+void check_image_path(const std::string& path) {
+    if (path.empty()) fail("an output file name is empty");
+    if (fs::is_directory(path)) fail(path + ": is a folder, not an image file");
+    auto out = OIIO::ImageOutput::create(path);
+    if (!out) fail(path + ": cannot write images of this type (use .png or .exr)");
+}
+
+StagedImage::StagedImage(std::string path) : path_(std::move(path)) {
+    fs::path target(path_);
+    temp_ = (target.parent_path() / ("." + target.stem().string() + ".tmp" + std::to_string(::getpid()) +
+                                     target.extension().string()))
+                .string();
+}
+
+StagedImage::~StagedImage() {
+    if (written_) {
+        std::error_code ignored;
+        fs::remove(temp_, ignored);
+    }
+}
+
+void StagedImage::write_srgb(const Frame& frame) {
+    std::vector<unsigned char> bytes = frame_to_srgb8(frame);
+    written_ = true;
+    write_pixels(path_, temp_, frame.width, frame.height, OIIO::TypeDesc::UINT8, bytes.data());
+}
+
+void StagedImage::write_linear(const Frame& frame) {
+    std::vector<float> linear(frame.rgb.size());
+    for (size_t i = 0; i < linear.size(); ++i) linear[i] = frame.rgb[i] * frame.exposure;
+    written_ = true;
+    write_pixels(path_, temp_, frame.width, frame.height, OIIO::TypeDesc::FLOAT, linear.data());
+}
+
+void StagedImage::commit() {
+    std::error_code ec;
+    fs::rename(temp_, path_, ec);
+    if (ec) fail(path_ + ": cannot write image (" + ec.message() + ")");  // the destructor removes temp_
+    written_ = false;
+}
 
 std::vector<unsigned char> frame_to_srgb8(const Frame& frame) {
     std::vector<unsigned char> bytes(frame.rgb.size());
@@ -51,14 +79,15 @@ std::vector<unsigned char> frame_to_srgb8(const Frame& frame) {
 }
 
 void write_srgb_image(const std::string& path, const Frame& frame) {
-    std::vector<unsigned char> bytes = frame_to_srgb8(frame);
-    write_atomically(path, frame.width, frame.height, OIIO::TypeDesc::UINT8, bytes.data());
+    StagedImage image(path);
+    image.write_srgb(frame);
+    image.commit();
 }
 
 void write_linear_image(const std::string& path, const Frame& frame) {
-    std::vector<float> linear(frame.rgb.size());
-    for (size_t i = 0; i < linear.size(); ++i) linear[i] = frame.rgb[i] * frame.exposure;
-    write_atomically(path, frame.width, frame.height, OIIO::TypeDesc::FLOAT, linear.data());
+    StagedImage image(path);
+    image.write_linear(frame);
+    image.commit();
 }
 
 ImageRGB read_image_rgb(const std::string& path) {
