@@ -1,0 +1,286 @@
+// SIMD batch shading (shade_simd.h): spec 2.1-2.3 with the "analytic" lighting, per target
+// (Highway foreach_target). Every float operation is shade.cpp's and brdf.cpp's, in their
+// order and grouping (dot products as (a.x b.x + a.y b.y) + a.z b.z, divisions and square
+// roots correctly rounded, no contraction), so the lanes reproduce the scalar bits. Two
+// details matter for that: the reference's std::fmax is glibc's fmaxf, which on x86-64 is
+// maxss (x > y ? x : y, so NaN and -0 give y), exactly what Max(x, y) compiles to; and its
+// clamps are selects, which lanes do with masks.
+#ifndef HWY_WANT_AVX3_DL
+#define HWY_WANT_AVX3_DL 1  // as in noise_simd.cpp: the same target list for both
+#endif
+
+#include "material/shade_simd.h"
+
+#include <algorithm>
+#include <cfloat>
+#include <cstring>
+
+#include "material/brdf.h"
+#include "material/noise_simd.h"
+
+#ifndef WETCLOTH_SHADE_SIMD_JOB_
+#define WETCLOTH_SHADE_SIMD_JOB_
+namespace wc::shade_simd_detail {
+// What shades a batch: the wet material (mask from the fused kernels, then the wet mix of
+// paper 2.3.1-2.3.2) or the dry one (C = B, fixed R and S). Outside the per-target
+// namespaces: every target's entry point takes this one type.
+struct ShadeJob {
+    const WetParams* wet = nullptr;  // null: dry
+    const WetFrame* frame = nullptr;
+    const DryParams* dry = nullptr;
+};
+}  // namespace wc::shade_simd_detail
+#endif
+
+#undef HWY_TARGET_INCLUDE
+#define HWY_TARGET_INCLUDE "material/shade_simd.cpp"
+#include <hwy/foreach_target.h>  // IWYU pragma: keep
+#include <hwy/highway.h>
+
+HWY_BEFORE_NAMESPACE();
+namespace wc {
+namespace HWY_NAMESPACE {
+namespace hn = hwy::HWY_NAMESPACE;
+
+using shade_simd_detail::ShadeJob;
+
+#if HWY_TARGET == HWY_SCALAR
+
+// One lane: the scalar reference is the kernel.
+void ShadeBatch(const ShadeJob& job, const AnalyticLighting& lighting, const ShadeInputs& in,
+                const ShadeOutputs& out) {
+    if (job.wet)
+        shade_wet_batch(*job.wet, *job.frame, lighting, in, out);
+    else
+        shade_dry_batch(*job.dry, lighting, in, out);
+}
+
+#else
+
+using DF = hn::ScalableTag<float>;
+using VF = hn::Vec<DF>;
+using MF = hn::Mask<DF>;
+
+struct V3 {
+    VF x, y, z;
+};
+
+// brdf.cpp's dot3: (a.x b.x + a.y b.y) + a.z b.z.
+HWY_INLINE VF Dot3(const V3& a, const V3& b) {
+    return hn::Add(hn::Add(hn::Mul(a.x, b.x), hn::Mul(a.y, b.y)), hn::Mul(a.z, b.z));
+}
+
+HWY_INLINE V3 Scale(const V3& a, VF s) { return {hn::Mul(a.x, s), hn::Mul(a.y, s), hn::Mul(a.z, s)}; }
+
+HWY_INLINE V3 Select(MF m, const V3& a, const V3& b) {
+    return {hn::IfThenElse(m, a.x, b.x), hn::IfThenElse(m, a.y, b.y), hn::IfThenElse(m, a.z, b.z)};
+}
+
+// shade.cpp's normalize_into. A squared length in (1e-30, FLT_MAX] is used directly; outside
+// it (underflow or overflow) the vector is first divided by its largest component, and only a
+// zero, NaN or infinite vector has no direction (ok = false). Lanes compute both paths.
+HWY_INLINE V3 Normalize(DF df, const V3& p, MF& ok) {
+    const VF one = hn::Set(df, 1.0f), max_float = hn::Set(df, FLT_MAX);
+    const VF length2 = Dot3(p, p);
+    const MF direct = hn::And(hn::Gt(length2, hn::Set(df, 1.0e-30f)), hn::Le(length2, max_float));
+    // std::max(|x|, std::max(|y|, |z|)); lanes with a NaN component fail below either way.
+    const VF largest = hn::Max(hn::Abs(p.x), hn::Max(hn::Abs(p.y), hn::Abs(p.z)));
+    const V3 scaled = {hn::Div(p.x, largest), hn::Div(p.y, largest), hn::Div(p.z, largest)};
+    const VF scaled_length2 = Dot3(scaled, scaled);  // in [1, 3] unless a component was NaN
+    const MF rescaled = hn::And(hn::And(hn::Gt(largest, hn::Zero(df)), hn::Le(largest, max_float)),
+                                hn::And(hn::Ge(scaled_length2, one), hn::Le(scaled_length2, hn::Set(df, 3.0f))));
+    ok = hn::Or(direct, rescaled);
+    const V3 q = Select(direct, p, scaled);
+    const VF q_length2 = hn::IfThenElse(direct, length2, scaled_length2);
+    return Scale(q, hn::Div(one, hn::Sqrt(q_length2)));
+}
+
+// Per-lane material: colour C, perceptual roughness R and specular S.
+struct Surface {
+    V3 color;
+    VF roughness, specular;
+};
+
+// Spec 2.3 analytic lighting, shade.cpp's analytic_radiance with brdf.cpp's brdf_cos and
+// specular_lobe inlined: sum_i (k_d C / pi + k_s D V F) max(n.l_i, 0) E_i + L_a C.
+HWY_INLINE V3 Radiance(DF df, const AnalyticLighting& lighting, const V3& n, const V3& v,
+                       const Surface& s, float k_d, float k_s) {
+    const VF zero = hn::Zero(df), one = hn::Set(df, 1.0f);
+    const VF pi = hn::Set(df, kPi);
+    // ggx_alpha: a = R^2, floored (a NaN R also gives the floor).
+    const VF a_raw = hn::Mul(s.roughness, s.roughness);
+    const VF min_alpha = hn::Set(df, kMinGgxAlpha);
+    const VF alpha = hn::IfThenElse(hn::Gt(a_raw, min_alpha), a_raw, min_alpha);
+    const VF a2 = hn::Mul(alpha, alpha);
+    const VF a2m1 = hn::Sub(a2, one);
+    const VF one_minus_a2 = hn::Sub(one, a2);
+    const VF f0 = hn::Mul(hn::Set(df, 0.08f), s.specular);  // UE4 convention (spec 2.3)
+    const VF one_minus_f0 = hn::Sub(one, f0);
+    const VF kd = hn::Set(df, k_d), ks = hn::Set(df, k_s);
+    // k_d C / pi, light-independent.
+    const V3 diffuse = {hn::Div(hn::Mul(kd, s.color.x), pi), hn::Div(hn::Mul(kd, s.color.y), pi),
+                        hn::Div(hn::Mul(kd, s.color.z), pi)};
+    const VF n_dot_v = hn::Max(Dot3(n, v), hn::Set(df, kMinNdotV));
+    V3 sum = {zero, zero, zero};
+    const int light_count = std::min(lighting.light_count, kMaxDirectionalLights);
+    for (int i = 0; i < light_count; ++i) {
+        const glm::vec3 lv = lighting.to_light[i];
+        const V3 l = {hn::Set(df, lv.x), hn::Set(df, lv.y), hn::Set(df, lv.z)};
+        // h = normalize(v + l), or n where v + l has no direction.
+        const V3 h_raw = {hn::Add(v.x, l.x), hn::Add(v.y, l.y), hn::Add(v.z, l.z)};
+        const VF h_length2 = Dot3(h_raw, h_raw);
+        const V3 h_unit = Scale(h_raw, hn::Div(one, hn::Sqrt(h_length2)));
+        const V3 h = Select(hn::Gt(h_length2, hn::Set(df, 1.0e-12f)), h_unit, n);
+        const VF n_dot_l = hn::Max(Dot3(n, l), zero);
+        const VF n_dot_h = hn::Max(Dot3(n, h), zero);
+        const VF v_dot_h = hn::Max(Dot3(v, h), zero);
+        // d_ggx = a^2 / (pi d d), d = (n.h)^2 (a^2 - 1) + 1.
+        const VF d = hn::Add(hn::Mul(hn::Mul(n_dot_h, n_dot_h), a2m1), one);
+        const VF d_ggx = hn::Div(a2, hn::Mul(hn::Mul(pi, d), d));
+        // v_smith_ggx_correlated = 0.5 / (n.l sqrt((n.v)^2 (1 - a^2) + a^2) + n.v sqrt(...)).
+        const VF lambda_v =
+            hn::Mul(n_dot_l, hn::Sqrt(hn::Add(hn::Mul(hn::Mul(n_dot_v, n_dot_v), one_minus_a2), a2)));
+        const VF lambda_l =
+            hn::Mul(n_dot_v, hn::Sqrt(hn::Add(hn::Mul(hn::Mul(n_dot_l, n_dot_l), one_minus_a2), a2)));
+        const VF vis = hn::Div(hn::Set(df, 0.5f), hn::Add(lambda_v, lambda_l));
+        // f_schlick = F0 + (1 - F0) x^5, x = 1 - v.h.
+        const VF x = hn::Sub(one, v_dot_h);
+        const VF x2 = hn::Mul(x, x);
+        const VF fresnel = hn::Add(f0, hn::Mul(one_minus_f0, hn::Mul(hn::Mul(x2, x2), x)));
+        const VF spec = hn::Mul(ks, hn::Mul(hn::Mul(d_ggx, vis), fresnel));
+        const glm::vec3 e = lighting.irradiance[i];
+        const auto channel = [&](VF acc, VF diff, float irradiance) {
+            const VF f = hn::Mul(hn::Add(diff, spec), n_dot_l);
+            return hn::Add(acc, hn::Mul(f, hn::Set(df, irradiance)));
+        };
+        sum = {channel(sum.x, diffuse.x, e.x), channel(sum.y, diffuse.y, e.y),
+               channel(sum.z, diffuse.z, e.z)};
+    }
+    const glm::vec3 la = lighting.ambient_radiance;
+    return {hn::Add(sum.x, hn::Mul(hn::Set(df, la.x), s.color.x)),
+            hn::Add(sum.y, hn::Mul(hn::Set(df, la.y), s.color.y)),
+            hn::Add(sum.z, hn::Mul(hn::Set(df, la.z), s.color.z))};
+}
+
+// The 12 per-point input streams of ShadeInputs used here (uv and p feed the mask only).
+struct Streams {
+    const float *nx, *ny, *nz, *vx, *vy, *vz, *br, *bg, *bb;
+};
+
+// One vector of points starting at k: unit n and v (shade.cpp's unit_normal_and_view), the
+// surface, the radiance.
+HWY_INLINE V3 ShadeVector(DF df, const ShadeJob& job, const AnalyticLighting& lighting,
+                          const Streams& s, const float* M, size_t k) {
+    MF has_n, has_v;
+    const V3 n_unit = Normalize(df, {hn::LoadU(df, s.nx + k), hn::LoadU(df, s.ny + k), hn::LoadU(df, s.nz + k)}, has_n);
+    const V3 v_unit = Normalize(df, {hn::LoadU(df, s.vx + k), hn::LoadU(df, s.vy + k), hn::LoadU(df, s.vz + k)}, has_v);
+    // Both unusable: n = v = +z; one unusable: it takes the other.
+    const V3 up = {hn::Zero(df), hn::Zero(df), hn::Set(df, 1.0f)};
+    const V3 n = Select(has_n, n_unit, Select(has_v, v_unit, up));
+    const V3 v = Select(has_v, v_unit, Select(has_n, n_unit, up));
+    const V3 base = {hn::LoadU(df, s.br + k), hn::LoadU(df, s.bg + k), hn::LoadU(df, s.bb + k)};
+    Surface surface;
+    float k_d, k_s;
+    if (job.wet) {
+        const WetParams& p = *job.wet;
+        // Paper 2.3.1-2.3.2 (brdf.cpp's wet_dark_color and wet_surface_mix):
+        // T = beta A + (1 - beta) B; C = (1 - M) B + M T; R = (1 - M) J + M K; S = (1 - M) Y + M Z.
+        const VF m = hn::Load(df, M + k);
+        const VF dry = hn::Sub(hn::Set(df, 1.0f), m);
+        const VF beta = hn::Set(df, p.beta), rest = hn::Set(df, 1.0f - p.beta);
+        const auto mix = [&](VF b, float a) {
+            const VF t = hn::Add(hn::Mul(beta, hn::Set(df, a)), hn::Mul(rest, b));
+            return hn::Add(hn::Mul(dry, b), hn::Mul(m, t));
+        };
+        surface.color = {mix(base.x, p.dark_color.x), mix(base.y, p.dark_color.y), mix(base.z, p.dark_color.z)};
+        surface.roughness = hn::Add(hn::Mul(dry, hn::Set(df, p.roughness_dry)), hn::Mul(m, hn::Set(df, p.roughness_wet)));
+        surface.specular = hn::Add(hn::Mul(dry, hn::Set(df, p.specular_dry)), hn::Mul(m, hn::Set(df, p.specular_wet)));
+        k_d = p.k_d;
+        k_s = p.k_s;
+    } else {
+        surface.color = base;
+        surface.roughness = hn::Set(df, job.dry->roughness);
+        surface.specular = hn::Set(df, job.dry->specular);
+        k_d = job.dry->k_d;
+        k_s = job.dry->k_s;
+    }
+    return Radiance(df, lighting, n, v, surface, k_d, k_s);
+}
+
+// Points per block: the mask kernels' block size.
+constexpr size_t kBlock = 256;
+// Lanes of the widest vector any target has (SVE's 2048 bits).
+constexpr size_t kMaxLanes = 64;
+
+void ShadeBatch(const ShadeJob& job, const AnalyticLighting& lighting, const ShadeInputs& in,
+                const ShadeOutputs& out) {
+    const DF df;
+    const size_t N = hn::Lanes(df);
+    HWY_ALIGN float M[kBlock];
+    for (size_t base = 0; base < in.count; base += kBlock) {
+        const size_t m = std::min(kBlock, in.count - base);
+        if (job.wet) {
+            mask_M_batch(*job.wet, *job.frame, in.u + base, in.v + base, in.px + base,
+                         in.py + base, in.pz + base, M, m);
+        } else {
+            std::fill(M, M + m, 0.0f);
+        }
+        const Streams s = {in.nx + base, in.ny + base, in.nz + base, in.vx + base, in.vy + base,
+                           in.vz + base, in.br + base, in.bg + base, in.bb + base};
+        size_t k = 0;
+        for (; k + N <= m; k += N) {
+            const V3 lo = ShadeVector(df, job, lighting, s, M, k);
+            hn::StoreU(lo.x, df, out.r + base + k);
+            hn::StoreU(lo.y, df, out.g + base + k);
+            hn::StoreU(lo.z, df, out.b + base + k);
+        }
+        if (k < m) {
+            // The last partial vector from zero-padded copies (zeros take the fallbacks,
+            // never NaN; their lanes are dropped).
+            const size_t rest = m - k;
+            HWY_ALIGN float pad[9][kMaxLanes] = {};
+            const float* src[9] = {s.nx, s.ny, s.nz, s.vx, s.vy, s.vz, s.br, s.bg, s.bb};
+            for (int c = 0; c < 9; ++c) std::memcpy(pad[c], src[c] + k, rest * sizeof(float));
+            const Streams ps = {pad[0], pad[1], pad[2], pad[3], pad[4], pad[5], pad[6], pad[7], pad[8]};
+            HWY_ALIGN float pm[kMaxLanes] = {};
+            std::memcpy(pm, M + k, rest * sizeof(float));
+            const V3 lo = ShadeVector(df, job, lighting, ps, pm, 0);
+            HWY_ALIGN float r[kMaxLanes], g[kMaxLanes],
+                b[kMaxLanes];
+            hn::Store(lo.x, df, r);
+            hn::Store(lo.y, df, g);
+            hn::Store(lo.z, df, b);
+            std::memcpy(out.r + base + k, r, rest * sizeof(float));
+            std::memcpy(out.g + base + k, g, rest * sizeof(float));
+            std::memcpy(out.b + base + k, b, rest * sizeof(float));
+        }
+        if (out.mask) std::memcpy(out.mask + base, M, m * sizeof(float));
+    }
+}
+
+#endif  // HWY_TARGET == HWY_SCALAR
+
+}  // namespace HWY_NAMESPACE
+}  // namespace wc
+HWY_AFTER_NAMESPACE();
+
+#if HWY_ONCE
+
+namespace wc {
+
+HWY_EXPORT(ShadeBatch);
+
+void shade_wet_batch_simd(const WetParams& params, const WetFrame& frame,
+                          const AnalyticLighting& lighting, const ShadeInputs& in,
+                          const ShadeOutputs& out) {
+    HWY_DYNAMIC_DISPATCH(ShadeBatch)(shade_simd_detail::ShadeJob{&params, &frame, nullptr}, lighting, in, out);
+}
+
+void shade_dry_batch_simd(const DryParams& params, const AnalyticLighting& lighting,
+                          const ShadeInputs& in, const ShadeOutputs& out) {
+    HWY_DYNAMIC_DISPATCH(ShadeBatch)(shade_simd_detail::ShadeJob{nullptr, nullptr, &params}, lighting, in, out);
+}
+
+}  // namespace wc
+
+#endif  // HWY_ONCE
