@@ -5,6 +5,7 @@
 #include "engine/tile_kernels.h"
 #include "material/brdf.h"
 #include "material/shade.h"
+#include "material/shade_simd.h"
 #include "material/wet_mask.h"
 
 #include <glm/gtc/matrix_inverse.hpp>
@@ -477,13 +478,20 @@ void Renderer::Impl::flush_batch(TileScratch& s, const TileRegion& region, Frame
     in.vx = b.vx, in.vy = b.vy, in.vz = b.vz;
     in.br = sh.br, in.bg = sh.bg, in.bb = sh.bb;
     ShadeOutputs out{sh.r, sh.g, sh.b, sh.mask};
+    const bool simd = settings.kernels == KernelPath::Simd;
     if (mat.wet) {
-        shade_wet_batch(mat.wet_params, wet_frames[s.batch_material], lighting, in, out);
+        if (simd)
+            shade_wet_batch_simd(mat.wet_params, wet_frames[s.batch_material], lighting, in, out);
+        else
+            shade_wet_batch(mat.wet_params, wet_frames[s.batch_material], lighting, in, out);
         s.counters.wet_material_pixels += n;
         for (uint32_t k = 0; k < n; ++k) s.counters.wet_pixels += sh.mask[k] > 0.0f;
     } else {
         DryParams dry{mat.roughness, mat.specular, 1.0f, 1.0f};
-        shade_dry_batch(dry, lighting, in, out);
+        if (simd)
+            shade_dry_batch_simd(dry, lighting, in, out);
+        else
+            shade_dry_batch(dry, lighting, in, out);
     }
     s.counters.shaded_pixels += n;
     s.shade_ms += ms_since(start);
