@@ -245,21 +245,27 @@ HWY_INLINE V8 CellAB(const RegTables& t, V8 X, V8 Y) {
                    hn::Add(hn::TableLookupBytes(Y, t.rep0), t.k0100));
 }
 
-// noise3 for 16 cells (noise.cpp improved_noise with the lattice offset of noise3_lattice).
-HWY_INLINE VF Noise3Vec(const RegTables& t, VF x, VF y, VF z, VI ox, VI oy, VI oz) {
-    const DF df;
+// The corner hashes of 16 cells (noise.cpp improved_noise's p[...] chain with the lattice
+// offset of noise3_lattice), and the fractions: pass A of a block.
+HWY_INLINE void Hash3Vec(const RegTables& t, VF x, VF y, VF z, VI ox, VI oy, VI oz, VF& fx, VF& fy,
+                         VF& fz, VU& ha, VU& hb) {
     const D8 d8;
     const DU du;
     const VF flx = hn::Floor(x), fly = hn::Floor(y), flz = hn::Floor(z);
-    const VF fx = hn::Sub(x, flx), fy = hn::Sub(y, fly), fz = hn::Sub(z, flz);
+    fx = hn::Sub(x, flx), fy = hn::Sub(y, fly), fz = hn::Sub(z, flz);
     const V8 X = hn::BitCast(d8, hn::Add(FloorIndex(flx), ox));
     const V8 Y = hn::BitCast(d8, hn::Add(FloorIndex(fly), oy));
     const V8 Z = hn::BitCast(d8, hn::Add(FloorIndex(flz), oz));
     // [P[A], P[A+1], P[B], P[B+1]] + Z = [AA, AB, BA, BB]; the corner hashes are P of those
     // (z = 0 corners) and P of those + 1 (z = 1 corners).
     const V8 l3 = hn::Add(Lookup(t.perm, CellAB(t, X, Y)), hn::TableLookupBytes(Z, t.rep0));
-    const VU ha = hn::BitCast(du, Lookup(t.perm, l3));                   // h000 h010 h100 h110
-    const VU hb = hn::BitCast(du, Lookup(t.perm, hn::Add(l3, t.k0101)));  // h001 h011 h101 h111
+    ha = hn::BitCast(du, Lookup(t.perm, l3));                   // h000 h010 h100 h110
+    hb = hn::BitCast(du, Lookup(t.perm, hn::Add(l3, t.k0101)));  // h001 h011 h101 h111
+}
+
+// Pass B: fade, gradients and lerps of 16 cells from their fractions and hashes.
+HWY_INLINE VF Blend3Vec(const RegTables& t, VF fx, VF fy, VF fz, VU ha, VU hb) {
+    const DF df;
     const VF one = hn::Set(df, 1.0f);
     const VF x1 = hn::Sub(fx, one), y1 = hn::Sub(fy, one), z1 = hn::Sub(fz, one);
     const VF u = Fade(df, fx), v = Fade(df, fy), w = Fade(df, fz);
@@ -276,17 +282,20 @@ HWY_INLINE VF Noise3Vec(const RegTables& t, VF x, VF y, VF z, VI ox, VI oy, VI o
     return ZeroIfNaN(r);
 }
 
-// noise3(x, y, 0): fz = 0, so w = fade(0) = 0 and the reference's last lerp returns its first
-// argument; the z = 0 corner hashes are P[P[A]] etc. (Z = 0): one lookup in P o P.
-HWY_INLINE VF Noise2Vec(const RegTables& t, VF x, VF y) {
-    const DF df;
+HWY_INLINE void Hash2Vec(const RegTables& t, VF x, VF y, VF& fx, VF& fy, VU& h) {
     const D8 d8;
     const DU du;
     const VF flx = hn::Floor(x), fly = hn::Floor(y);
-    const VF fx = hn::Sub(x, flx), fy = hn::Sub(y, fly);
+    fx = hn::Sub(x, flx), fy = hn::Sub(y, fly);
     const V8 X = hn::BitCast(d8, FloorIndex(flx));
     const V8 Y = hn::BitCast(d8, FloorIndex(fly));
-    const VU h = hn::BitCast(du, Lookup(t.perm2, CellAB(t, X, Y)));  // h00 h01 h10 h11
+    h = hn::BitCast(du, Lookup(t.perm2, CellAB(t, X, Y)));  // h00 h01 h10 h11
+}
+
+// noise3(x, y, 0): fz = 0, so w = fade(0) = 0 and the reference's last lerp returns its first
+// argument; the z = 0 corner hashes are P[P[A]] etc. (Z = 0): one lookup in P o P.
+HWY_INLINE VF Blend2Vec(const RegTables& t, VF fx, VF fy, VU h) {
+    const DF df;
     const VF one = hn::Set(df, 1.0f);
     const VF x1 = hn::Sub(fx, one), y1 = hn::Sub(fy, one);
     const VF u = Fade(df, fx), v = Fade(df, fy);
@@ -297,48 +306,77 @@ HWY_INLINE VF Noise2Vec(const RegTables& t, VF x, VF y) {
     return ZeroIfNaN(Lerp(v, Lerp(u, g00, g10), Lerp(u, g01, g11)));
 }
 
-void Noise3Run(const float* HWY_RESTRICT x, const float* HWY_RESTRICT y,
-               const float* HWY_RESTRICT z, float* HWY_RESTRICT out, size_t n, Lattice off) {
+// A block in two passes over L1 buffers. One pass doing everything would have a ~80-cycle
+// dependency chain (floor, three rounds of byte permutes, the gradient permutes, three lerp
+// levels) with ~80 vector operations waiting on it per 16 cells: they fill the scheduler and
+// the next cells cannot start. Split, each pass's chains are short and the blocks overlap.
+template <bool kThree>
+HWY_INLINE void NoiseBlock(const RegTables& t, const float* HWY_RESTRICT x,
+                           const float* HWY_RESTRICT y, const float* HWY_RESTRICT z,
+                           float* HWY_RESTRICT out, size_t m, VI ox, VI oy, VI oz) {
     const DF df;
+    const DU du;
+    constexpr size_t N = 16;
+    HWY_ALIGN float FX[kChunk], FY[kChunk], FZ[kChunk];
+    HWY_ALIGN uint32_t HA[kChunk], HB[kChunk];
+    for (size_t k = 0; k < m; k += N) {
+        VF fx, fy, fz;
+        VU ha, hb;
+        if (kThree) {
+            Hash3Vec(t, hn::LoadU(df, x + k), hn::LoadU(df, y + k), hn::LoadU(df, z + k), ox, oy, oz,
+                     fx, fy, fz, ha, hb);
+            hn::Store(fz, df, FZ + k);
+            hn::Store(hb, du, HB + k);
+        } else {
+            Hash2Vec(t, hn::LoadU(df, x + k), hn::LoadU(df, y + k), fx, fy, ha);
+        }
+        hn::Store(fx, df, FX + k);
+        hn::Store(fy, df, FY + k);
+        hn::Store(ha, du, HA + k);
+    }
+    for (size_t k = 0; k < m; k += N) {
+        const VF r = kThree ? Blend3Vec(t, hn::Load(df, FX + k), hn::Load(df, FY + k), hn::Load(df, FZ + k),
+                                        hn::Load(du, HA + k), hn::Load(du, HB + k))
+                            : Blend2Vec(t, hn::Load(df, FX + k), hn::Load(df, FY + k), hn::Load(du, HA + k));
+        hn::StoreU(r, df, out + k);
+    }
+}
+
+template <bool kThree>
+HWY_INLINE void NoiseRun(const float* HWY_RESTRICT x, const float* HWY_RESTRICT y,
+                         const float* HWY_RESTRICT z, float* HWY_RESTRICT out, size_t n, Lattice off) {
     const DI di;
     constexpr size_t N = 16;
     const RegTables t = LoadRegTables();
     const VI ox = hn::Set(di, off.x), oy = hn::Set(di, off.y), oz = hn::Set(di, off.z);
-    size_t i = 0;
-    for (; i + N <= n; i += N) {
-        hn::StoreU(Noise3Vec(t, hn::LoadU(df, x + i), hn::LoadU(df, y + i), hn::LoadU(df, z + i),
-                             ox, oy, oz),
-                   df, out + i);
+    for (size_t base = 0; base < n; base += kChunk) {
+        const size_t m = std::min(kChunk, n - base);
+        if (m % N == 0) {
+            NoiseBlock<kThree>(t, x + base, y + base, kThree ? z + base : nullptr, out + base, m, ox, oy, oz);
+            continue;
+        }
+        // The last block, zero-padded to whole vectors.
+        HWY_ALIGN float bx[kChunk], by[kChunk], bz[kChunk], bo[kChunk];
+        const size_t mv = (m + N - 1) / N * N;
+        std::fill(bx, bx + mv, 0.0f);
+        std::fill(by, by + mv, 0.0f);
+        std::fill(bz, bz + mv, 0.0f);
+        std::memcpy(bx, x + base, m * sizeof(float));
+        std::memcpy(by, y + base, m * sizeof(float));
+        if (kThree) std::memcpy(bz, z + base, m * sizeof(float));
+        NoiseBlock<kThree>(t, bx, by, bz, bo, mv, ox, oy, oz);
+        std::memcpy(out + base, bo, m * sizeof(float));
     }
-    if (i < n) {
-        alignas(64) float bx[N] = {}, by[N] = {}, bz[N] = {}, bo[N];
-        const size_t m = n - i;
-        std::memcpy(bx, x + i, m * sizeof(float));
-        std::memcpy(by, y + i, m * sizeof(float));
-        std::memcpy(bz, z + i, m * sizeof(float));
-        hn::Store(Noise3Vec(t, hn::Load(df, bx), hn::Load(df, by), hn::Load(df, bz), ox, oy, oz),
-                  df, bo);
-        std::memcpy(out + i, bo, m * sizeof(float));
-    }
+}
+
+void Noise3Run(const float* HWY_RESTRICT x, const float* HWY_RESTRICT y,
+               const float* HWY_RESTRICT z, float* HWY_RESTRICT out, size_t n, Lattice off) {
+    NoiseRun<true>(x, y, z, out, n, off);
 }
 
 void Noise2Run(const float* HWY_RESTRICT x, const float* HWY_RESTRICT y, float* HWY_RESTRICT out,
                size_t n) {
-    const DF df;
-    constexpr size_t N = 16;
-    const RegTables t = LoadRegTables();
-    size_t i = 0;
-    for (; i + N <= n; i += N) {
-        hn::StoreU(Noise2Vec(t, hn::LoadU(df, x + i), hn::LoadU(df, y + i)), df, out + i);
-    }
-    if (i < n) {
-        alignas(64) float bx[N] = {}, by[N] = {}, bo[N];
-        const size_t m = n - i;
-        std::memcpy(bx, x + i, m * sizeof(float));
-        std::memcpy(by, y + i, m * sizeof(float));
-        hn::Store(Noise2Vec(t, hn::Load(df, bx), hn::Load(df, by)), df, bo);
-        std::memcpy(out + i, bo, m * sizeof(float));
-    }
+    NoiseRun<false>(x, y, nullptr, out, n, Lattice{0, 0, 0});
 }
 
 #elif WC_NOISE_LOOKUP == 3
@@ -484,9 +522,13 @@ void Noise3Run(const float* HWY_RESTRICT x, const float* HWY_RESTRICT y,
                   SplitBlock(df, bx, m, off.x, false, FX, X);
                   SplitBlock(df, by, m, off.y, true, FY, Y2);
                   SplitBlock(df, bz, m, off.z, true, FZ, Z2);
-                  HashCells3(X, Y2, Z2, m, lo, hi);
+                  // Software-pipelined: the scalar units hash the next vector's cells while
+                  // the vector units blend this one (the two are independent, so the core
+                  // overlaps the load-bound hash with the float work).
+                  HashCells3(X, Y2, Z2, N, lo, hi);
                   const VF one = hn::Set(df, 1.0f);
                   for (size_t k = 0; k < m; k += N) {
+                      if (k + N < m) HashCells3(X + k + N, Y2 + k + N, Z2 + k + N, N, lo + k + N, hi + k + N);
                       const VF fx = hn::Load(df, FX + k), fy = hn::Load(df, FY + k),
                                fz = hn::Load(df, FZ + k);
                       const VF x1 = hn::Sub(fx, one), y1 = hn::Sub(fy, one),
@@ -522,9 +564,10 @@ void Noise2Run(const float* HWY_RESTRICT x, const float* HWY_RESTRICT y, float* 
                   HWY_ALIGN float FX[kChunk], FY[kChunk];
                   SplitBlock(df, bx, m, 0, false, FX, X);
                   SplitBlock(df, by, m, 0, true, FY, Y2);
-                  HashCells2(X, Y2, m, h);
+                  HashCells2(X, Y2, N, h);
                   const VF one = hn::Set(df, 1.0f);
                   for (size_t k = 0; k < m; k += N) {
+                      if (k + N < m) HashCells2(X + k + N, Y2 + k + N, N, h + k + N);
                       const VF fx = hn::Load(df, FX + k), fy = hn::Load(df, FY + k);
                       const VF x1 = hn::Sub(fx, one), y1 = hn::Sub(fy, one);
                       const VF u = Fade(df, fx), v = Fade(df, fy);
