@@ -17,7 +17,8 @@
 //   one load (noise_simd_tables.h), while the vectors do the floats. The last lookup returns
 //   a gradient code, so a corner's gradient is two selects and two sign flips.
 // - SCALAR (Highway's fallback: the x86-64 SSE2 baseline; 1.0.3 has no SSE2 target): the
-//   scalar reference itself.
+//   reference's arithmetic one point at a time, with the pair-table hash and a floor that
+//   needs no libm call.
 #ifndef HWY_WANT_AVX3_DL
 // Highway 1.0.3 compiles AVX3_DL (VBMI byte permutes) only on request.
 #define HWY_WANT_AVX3_DL 1
@@ -44,7 +45,7 @@
 #elif HWY_TARGET == HWY_AVX3
 #define WC_NOISE_LOOKUP 1  // in registers, word permutes
 #elif HWY_TARGET == HWY_SCALAR
-#define WC_NOISE_LOOKUP 0  // the scalar reference
+#define WC_NOISE_LOOKUP 0  // one point at a time
 #else
 #define WC_NOISE_LOOKUP 3  // scalar hash in blocks, vector floats
 #endif
@@ -69,7 +70,7 @@ const char* LookupName() {
 #elif WC_NOISE_LOOKUP == 1
     return "word permutes in registers (vpermi2w)";
 #elif WC_NOISE_LOOKUP == 0
-    return "scalar reference";
+    return "scalar hash from pair tables, scalar floats";
 #else
     return "scalar hash from pair tables, vector floats";
 #endif
@@ -584,16 +585,75 @@ void Noise2Run(const float* HWY_RESTRICT x, const float* HWY_RESTRICT y, float* 
 
 #else  // WC_NOISE_LOOKUP == 0
 // ---------------------------------------------------------------------------------------------
-// SCALAR: the reference, point by point.
+// SCALAR (Highway's fallback, compiled for the x86-64 baseline: SSE2, no roundss, so the
+// reference's std::floor is a libm call): one point at a time, the reference's float
+// arithmetic with a truncation-based floor and the pair-table hash of the block path.
+
+// floor(x) mod 2^32 and x - floor(x); false for NaN or infinity (the reference returns 0).
+// |x| < 2^31: truncate, and step down for a negative non-integer (exact: |x| < 2^24 has its
+// integer part in float, and beyond that x is an integer). |x| >= 2^31: x is a multiple of
+// 256, so index 0 mod 256 and fraction 0. (-0 gives the fraction +0 - ... = -0 where the
+// reference gets +0: a zero's sign only.)
+HWY_INLINE bool SplitScalar(float x, uint32_t& index, float& frac) {
+    if (std::fabs(x) < 2147483648.0f) {
+        int32_t i = static_cast<int32_t>(x);
+        float fl = static_cast<float>(i);
+        if (fl > x) {
+            fl -= 1.0f;
+            i -= 1;
+        }
+        index = static_cast<uint32_t>(i);
+        frac = x - fl;
+        return true;
+    }
+    index = 0;
+    frac = 0.0f;
+    return std::fabs(x) <= 3.4028234663852886e38f;  // finite
+}
+
+HWY_INLINE float FadeScalar(float t) { return t * t * t * (t * (t * 6.0f - 15.0f) + 10.0f); }
+HWY_INLINE float LerpScalar(float t, float a, float b) { return a + t * (b - a); }
+HWY_INLINE float GradScalar(const nsd::NoiseTables& t, uint32_t h, float x, float y, float z) {
+    h &= 15u;
+    return t.grad_x[h] * x + t.grad_y[h] * y + t.grad_z[h] * z;
+}
+
+HWY_INLINE float NoiseScalar(const nsd::NoiseTables& t, float x, float y, float z, Lattice off) {
+    uint32_t X, Y, Z;
+    float fx, fy, fz;
+    if (!SplitScalar(x, X, fx) | !SplitScalar(y, Y, fy) | !SplitScalar(z, Z, fz)) return 0.0f;
+    X = (X + static_cast<uint32_t>(off.x)) & 255u;
+    Y = (Y + static_cast<uint32_t>(off.y)) & 255u;
+    Z = (Z + static_cast<uint32_t>(off.z)) & 255u;
+    const uint32_t ab = t.pair16[X] + (Y | Y << 16);            // A | B << 16
+    const uint32_t a = t.pair16[ab & 0xFFFFu] + (Z | Z << 16);  // AA | AB << 16
+    const uint32_t b = t.pair16[ab >> 16] + (Z | Z << 16);      // BA | BB << 16
+    // P[AA] | P[AA+1] << 16 etc.: each load gives a z = 0 corner and its z = 1 neighbour.
+    const uint32_t haa = t.pair16[a & 0xFFFFu], hab = t.pair16[a >> 16];
+    const uint32_t hba = t.pair16[b & 0xFFFFu], hbb = t.pair16[b >> 16];
+    const float u = FadeScalar(fx), v = FadeScalar(fy), w = FadeScalar(fz);
+    const float x1 = fx - 1.0f, y1 = fy - 1.0f, z1 = fz - 1.0f;
+    return LerpScalar(
+        w,
+        LerpScalar(v, LerpScalar(u, GradScalar(t, haa, fx, fy, fz), GradScalar(t, hba, x1, fy, fz)),
+                   LerpScalar(u, GradScalar(t, hab, fx, y1, fz), GradScalar(t, hbb, x1, y1, fz))),
+        LerpScalar(v,
+                   LerpScalar(u, GradScalar(t, haa >> 16, fx, fy, z1), GradScalar(t, hba >> 16, x1, fy, z1)),
+                   LerpScalar(u, GradScalar(t, hab >> 16, fx, y1, z1), GradScalar(t, hbb >> 16, x1, y1, z1))));
+}
 
 void Noise3Run(const float* HWY_RESTRICT x, const float* HWY_RESTRICT y,
                const float* HWY_RESTRICT z, float* HWY_RESTRICT out, size_t n, Lattice off) {
-    for (size_t k = 0; k < n; ++k) out[k] = noise3_lattice(off.x, off.y, off.z, x[k], y[k], z[k]);
+    const nsd::NoiseTables& t = nsd::noise_tables();
+    for (size_t k = 0; k < n; ++k) out[k] = NoiseScalar(t, x[k], y[k], z[k], off);
 }
 
+// The slice through the same code with z = 0 (its weight fade(0) = 0 leaves the z = 1 half
+// out of the result; not worth a separate path on the fallback).
 void Noise2Run(const float* HWY_RESTRICT x, const float* HWY_RESTRICT y, float* HWY_RESTRICT out,
                size_t n) {
-    for (size_t k = 0; k < n; ++k) out[k] = noise3(x[k], y[k], 0.0f);
+    const nsd::NoiseTables& t = nsd::noise_tables();
+    for (size_t k = 0; k < n; ++k) out[k] = NoiseScalar(t, x[k], y[k], 0.0f, Lattice{0, 0, 0});
 }
 
 #endif  // WC_NOISE_LOOKUP

@@ -83,6 +83,10 @@ HWY_INLINE V3 Normalize(DF df, const V3& p, MF& ok) {
     const VF one = hn::Set(df, 1.0f), max_float = hn::Set(df, FLT_MAX);
     const VF length2 = Dot3(p, p);
     const MF direct = hn::And(hn::Gt(length2, hn::Set(df, 1.0e-30f)), hn::Le(length2, max_float));
+    if (HWY_LIKELY(hn::AllTrue(df, direct))) {  // the usual case: skip the rescale's divisions
+        ok = direct;
+        return Scale(p, hn::Div(one, hn::Sqrt(length2)));
+    }
     // std::max(|x|, std::max(|y|, |z|)); lanes with a NaN component fail below either way.
     const VF largest = hn::Max(hn::Abs(p.x), hn::Max(hn::Abs(p.y), hn::Abs(p.z)));
     const V3 scaled = {hn::Div(p.x, largest), hn::Div(p.y, largest), hn::Div(p.z, largest)};
