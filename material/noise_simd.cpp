@@ -596,14 +596,11 @@ void Noise2Run(const float* HWY_RESTRICT x, const float* HWY_RESTRICT y, float* 
 // reference gets +0: a zero's sign only.)
 HWY_INLINE bool SplitScalar(float x, uint32_t& index, float& frac) {
     if (std::fabs(x) < 2147483648.0f) {
-        int32_t i = static_cast<int32_t>(x);
-        float fl = static_cast<float>(i);
-        if (fl > x) {
-            fl -= 1.0f;
-            i -= 1;
-        }
-        index = static_cast<uint32_t>(i);
-        frac = x - fl;
+        const int32_t t = static_cast<int32_t>(x);
+        // Without a branch: random signs would mispredict half the time.
+        const int32_t below = static_cast<float>(t) > x;
+        index = static_cast<uint32_t>(t - below);
+        frac = x - static_cast<float>(t - below);
         return true;
     }
     index = 0;
