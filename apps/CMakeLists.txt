@@ -1,4 +1,4 @@
 # apps/: thin front ends over engine/.
 file(GLOB WETCLOTH_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_executable(wetcloth ${WETCLOTH_APP_SOURCES})
-target_link_libraries(wetcloth PRIVATE wetcloth_engine CLI11::CLI11)
+target_link_libraries(wetcloth PRIVATE wetcloth_engine wetcloth_perf CLI11::CLI11)

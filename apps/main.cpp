@@ -2,6 +2,7 @@
 #include "apps/commands.h"
 
 #include "engine/error.h"
+#include "perf/noise_bench.h"
 
 #include <CLI/CLI.hpp>
 
@@ -60,12 +61,19 @@ int main(int argc, char** argv) {
     bench->add_option("--warmup", bench_opts.warmup, "Untimed frames first")->capture_default_str();
     bench->add_flag("--stages", bench_opts.stages, "Also print per-stage medians");
 
+    size_t noise_points = 1000000;
+    CLI::App* bench_noise = app.add_subcommand(
+        "bench-noise", "Time noise3, the mask slice and the fused shading batch on every SIMD target (one core)");
+    bench_noise->add_option("--points", noise_points, "Random points per measurement")
+        ->check(CLI::Range(size_t(1), size_t(1) << 28))
+        ->capture_default_str();
+
     // CLI11 reports an unknown command word only as "a subcommand is required": name it.
     if (argc > 1 && argv[1][0] != '-') {
         bool known = false;
         for (const CLI::App* command : app.get_subcommands({})) known |= command->get_name() == argv[1];
         if (!known) {
-            print_error(std::string("unknown command '") + argv[1] + "'", " (commands: render, animate, eval, bench; see --help)");
+            print_error(std::string("unknown command '") + argv[1] + "'", " (commands: render, animate, eval, bench, bench-noise; see --help)");
             return 2;
         }
     }
@@ -85,6 +93,7 @@ int main(int argc, char** argv) {
         if (*animate) return wc::app::run_animate(animate_opts);
         if (*eval) return wc::app::run_eval(eval_opts);
         if (*bench) return wc::app::run_bench(bench_opts);
+        if (*bench_noise) return wc::run_bench_noise(noise_points, stdout);
     } catch (const wc::Error& e) {
         print_error(e.what());
         return 1;
