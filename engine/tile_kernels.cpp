@@ -18,6 +18,14 @@ namespace wc {
 namespace HWY_NAMESPACE {
 namespace hn = hwy::HWY_NAMESPACE;
 
+// Compress then a full-vector store: the register form of compress is cheap everywhere, while
+// AVX-512's compress-to-memory is microcoded and slow on Zen 4. The batch arrays are padded for
+// the lanes written past the count.
+template <class D, class V, class M, typename T>
+HWY_INLINE void PackStore(D d, V v, M m, T* p) {
+    hn::StoreU(hn::Compress(v, m), d, p);
+}
+
 // Mask bits of one vector of lanes, as the low bits of a uint64.
 template <class D, class M>
 HWY_INLINE uint64_t mask_bits(D d, M m) {
@@ -42,6 +50,13 @@ void RasterTriangle(const SetupTriangle& tri, uint32_t id, const TileRegion& til
     const auto z0 = hn::Set(df, tri.z0), zdx = hn::Set(df, tri.z_dx), zdy = hn::Set(df, tri.z_dy);
     const auto minus_one = hn::Set(df, -1.0f);
     constexpr int64_t kInt32Safe = int64_t(1) << 27;  // 14 steps of this stay inside int32
+    // Per edge, a x + b y at each lane's column and row within its vector; a vector starting at
+    // block pixel j adds a (j & 7) + b (j >> 3) (j & 7 is 0 for 8+ lanes, so columns stay < 8).
+    const auto lane_col = hn::And(iota, seven), lane_row = hn::ShiftRight<3>(iota);
+    hn::Vec<decltype(di)> step[3];
+    for (int k = 0; k < 3; ++k)
+        step[k] = hn::Add(hn::Mul(hn::Set(di, int32_t(std::clamp<int64_t>(tri.a[k], -kInt32Safe, kInt32Safe))), lane_col),
+                          hn::Mul(hn::Set(di, int32_t(std::clamp<int64_t>(tri.b[k], -kInt32Safe, kInt32Safe))), lane_row));
     for (int by = lb.ly0 >> 3; by <= lb.ly1 >> 3; ++by)
         for (int bx = lb.lx0 >> 3; bx <= lb.lx1 >> 3; ++bx) {
             const int X0 = tile.x0 + bx * kBlockSize, Y0 = tile.y0 + by * kBlockSize;
@@ -84,8 +99,8 @@ void RasterTriangle(const SetupTriangle& tri, uint32_t id, const TileRegion& til
                 } else {
                     for (int k = 0; k < 3; ++k) {
                         if (!partial[k]) continue;
-                        const auto e = hn::Add(hn::Add(hn::Set(di, int32_t(e0[k])), hn::Mul(hn::Set(di, int32_t(tri.a[k])), col)),
-                                               hn::Mul(hn::Set(di, int32_t(tri.b[k])), row));
+                        const int64_t start = e0[k] + tri.a[k] * int64_t(j & 7) + tri.b[k] * int64_t(j >> 3);
+                        const auto e = hn::Add(hn::Set(di, int32_t(start)), step[k]);
                         m = hn::And(m, hn::Gt(e, hn::Set(di, -1)));
                     }
                 }
@@ -166,29 +181,28 @@ void GatherTriangle(const wc::GatherTriangle& g, uint32_t id, const TileRegion& 
                 const uint32_t k = batch.count;
                 const auto u = VecLerp3(df, b0, b1, b2, g.uv[0][0], g.uv[1][0], g.uv[2][0]);
                 const auto v = VecLerp3(df, b0, b1, b2, g.uv[0][1], g.uv[1][1], g.uv[2][1]);
-                hn::CompressStore(u, mf, df, batch.u + k);
-                hn::CompressStore(v, mf, df, batch.v + k);
-                hn::CompressStore(VecLerp3(df, b0, b1, b2, g.p[0][0], g.p[1][0], g.p[2][0]), mf, df, batch.px + k);
-                hn::CompressStore(VecLerp3(df, b0, b1, b2, g.p[0][1], g.p[1][1], g.p[2][1]), mf, df, batch.py + k);
-                hn::CompressStore(VecLerp3(df, b0, b1, b2, g.p[0][2], g.p[1][2], g.p[2][2]), mf, df, batch.pz + k);
-                hn::CompressStore(VecLerp3(df, b0, b1, b2, g.n[0][0], g.n[1][0], g.n[2][0]), mf, df, batch.nx + k);
-                hn::CompressStore(VecLerp3(df, b0, b1, b2, g.n[0][1], g.n[1][1], g.n[2][1]), mf, df, batch.ny + k);
-                hn::CompressStore(VecLerp3(df, b0, b1, b2, g.n[0][2], g.n[1][2], g.n[2][2]), mf, df, batch.nz + k);
-                hn::CompressStore(hn::Sub(hn::Set(df, g.camera[0]), VecLerp3(df, b0, b1, b2, g.wp[0][0], g.wp[1][0], g.wp[2][0])), mf, df, batch.vx + k);
-                hn::CompressStore(hn::Sub(hn::Set(df, g.camera[1]), VecLerp3(df, b0, b1, b2, g.wp[0][1], g.wp[1][1], g.wp[2][1])), mf, df, batch.vy + k);
-                hn::CompressStore(hn::Sub(hn::Set(df, g.camera[2]), VecLerp3(df, b0, b1, b2, g.wp[0][2], g.wp[1][2], g.wp[2][2])), mf, df, batch.vz + k);
+                PackStore(df, u, mf, batch.u + k);
+                PackStore(df, v, mf, batch.v + k);
+                PackStore(df, VecLerp3(df, b0, b1, b2, g.p[0][0], g.p[1][0], g.p[2][0]), mf, batch.px + k);
+                PackStore(df, VecLerp3(df, b0, b1, b2, g.p[0][1], g.p[1][1], g.p[2][1]), mf, batch.py + k);
+                PackStore(df, VecLerp3(df, b0, b1, b2, g.p[0][2], g.p[1][2], g.p[2][2]), mf, batch.pz + k);
+                PackStore(df, VecLerp3(df, b0, b1, b2, g.n[0][0], g.n[1][0], g.n[2][0]), mf, batch.nx + k);
+                PackStore(df, VecLerp3(df, b0, b1, b2, g.n[0][1], g.n[1][1], g.n[2][1]), mf, batch.ny + k);
+                PackStore(df, VecLerp3(df, b0, b1, b2, g.n[0][2], g.n[1][2], g.n[2][2]), mf, batch.nz + k);
+                PackStore(df, hn::Sub(hn::Set(df, g.camera[0]), VecLerp3(df, b0, b1, b2, g.wp[0][0], g.wp[1][0], g.wp[2][0])), mf, batch.vx + k);
+                PackStore(df, hn::Sub(hn::Set(df, g.camera[1]), VecLerp3(df, b0, b1, b2, g.wp[0][1], g.wp[1][1], g.wp[2][1])), mf, batch.vy + k);
+                PackStore(df, hn::Sub(hn::Set(df, g.camera[2]), VecLerp3(df, b0, b1, b2, g.wp[0][2], g.wp[1][2], g.wp[2][2])), mf, batch.vz + k);
                 if (g.derivatives) {
                     hn::Vec<decltype(df)> x0, x1, x2, y0, y1, y2;
                     VecBary(df, t, hn::Add(fx, one), fy, x0, x1, x2);
                     VecBary(df, t, fx, hn::Add(fy, one), y0, y1, y2);
-                    hn::CompressStore(hn::Sub(VecLerp3(df, x0, x1, x2, g.uv[0][0], g.uv[1][0], g.uv[2][0]), u), mf, df, batch.dudx + k);
-                    hn::CompressStore(hn::Sub(VecLerp3(df, x0, x1, x2, g.uv[0][1], g.uv[1][1], g.uv[2][1]), v), mf, df, batch.dvdx + k);
-                    hn::CompressStore(hn::Sub(VecLerp3(df, y0, y1, y2, g.uv[0][0], g.uv[1][0], g.uv[2][0]), u), mf, df, batch.dudy + k);
-                    hn::CompressStore(hn::Sub(VecLerp3(df, y0, y1, y2, g.uv[0][1], g.uv[1][1], g.uv[2][1]), v), mf, df, batch.dvdy + k);
+                    PackStore(df, hn::Sub(VecLerp3(df, x0, x1, x2, g.uv[0][0], g.uv[1][0], g.uv[2][0]), u), mf, batch.dudx + k);
+                    PackStore(df, hn::Sub(VecLerp3(df, x0, x1, x2, g.uv[0][1], g.uv[1][1], g.uv[2][1]), v), mf, batch.dvdx + k);
+                    PackStore(df, hn::Sub(VecLerp3(df, y0, y1, y2, g.uv[0][0], g.uv[1][0], g.uv[2][0]), u), mf, batch.dudy + k);
+                    PackStore(df, hn::Sub(VecLerp3(df, y0, y1, y2, g.uv[0][1], g.uv[1][1], g.uv[2][1]), v), mf, batch.dvdy + k);
                 }
-                const size_t n = hn::CompressStore(hn::Add(p, hn::Set(di, block * 64)), m, di,
-                                                   reinterpret_cast<int32_t*>(batch.pixel) + k);
-                batch.count += uint32_t(n);
+                PackStore(di, hn::Add(p, hn::Set(di, block * 64)), m, reinterpret_cast<int32_t*>(batch.pixel) + k);
+                batch.count += uint32_t(hn::CountTrue(di, m));
             }
             const int n = std::popcount(visible);
             counts.shaded += n;
