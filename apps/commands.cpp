@@ -96,6 +96,11 @@ int run_render(const RenderOptions& o) {
     // Refuse unwritable outputs before any work or any folder is made.
     if (!o.out.empty()) check_image_path(o.out);
     if (!o.linear_out.empty()) check_image_path(o.linear_out);
+    if (!o.out.empty() && !o.linear_out.empty()) {
+        std::error_code ec1, ec2;
+        if (std::filesystem::weakly_canonical(o.out, ec1) == std::filesystem::weakly_canonical(o.linear_out, ec2))
+            fail("--out and --linear-out name the same file " + o.out);
+    }
     Prepared p = prepare(o.scene);
     if (o.time) p.settings.time = *o.time;
     Renderer renderer(p.scene);

@@ -6,6 +6,7 @@
 #include <OpenImageIO/imageio.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <filesystem>
 #include <unistd.h>
@@ -38,9 +39,10 @@ void check_image_path(const std::string& path) {
 }
 
 StagedImage::StagedImage(std::string path) : path_(std::move(path)) {
+    static std::atomic<unsigned> serial{0};
     fs::path target(path_);
-    temp_ = (target.parent_path() / ("." + target.stem().string() + ".tmp" + std::to_string(::getpid()) +
-                                     target.extension().string()))
+    temp_ = (target.parent_path() / ("." + target.stem().string() + ".tmp" + std::to_string(::getpid()) + "-" +
+                                     std::to_string(serial++) + target.extension().string()))
                 .string();
 }
 
