@@ -1,13 +1,14 @@
 // SIMD batch kernels of Perlin's Improved Noise (spec "Noise") and of the rainprint mask
 // (paper 2.1-2.2, spec 2.1-2.2), chosen at run time for the CPU (Highway dynamic dispatch).
 //
-// Contract: every noise kernel gives the bits of the scalar float reference in noise.h for
-// every input (NaN, infinity and |x| >= 2^24 included) on every target, except that a zero
-// result may come back as -0 where the reference gives +0 (or the other way round): the
-// reference's `gx x + gy y + gz z` with a zero gradient component adds a signed zero that the
-// kernels do not always reproduce. Compare with ==, not memcmp. The mask kernels give the
-// bits of the scalar references in wet_mask.h, except where the static term's exponent is
-// f == 2 (a stated 1-ulp budget, see static_term_batch).
+// Contract: every noise kernel gives the value of the scalar float reference in noise.h for
+// every input (NaN, infinity and |x| >= 2^24 included) on every target: out == reference. On
+// the AVX-512 targets noise3 gives its very bits, the sign of a zero included. Elsewhere (and
+// for the z = 0 slice everywhere) a zero result may come back as -0 where the reference gives
+// +0 or the other way round: the reference's gx x + gy y + gz z adds a signed zero term that
+// those kernels skip. Compare with ==, not memcmp. The mask kernels give the values of the
+// scalar references in wet_mask.h, except where the static term's exponent is f == 2 (a
+// stated 1-ulp budget, see static_term_batch).
 //
 // This header carries no SIMD types: it is the porting unit's public face (material/ depends
 // only on GLM-level maths and Highway, and only the .cpp files see Highway).

@@ -248,3 +248,23 @@ TEST_CASE("every target gives the same bits", "[noise_simd]") {
         CHECK(bits == first);
     });
 }
+
+TEST_CASE("on AVX-512 targets noise3_batch_simd gives the reference's bits even for zeros", "[noise_simd]") {
+    // The AVX-512 kernels compute the reference's gx x + gy y + gz z (as exact fused steps), so
+    // even the sign of a zero result agrees; the other targets add only the two nonzero terms
+    // and may give -0 for +0 (equal under ==, which the other tests use).
+    const Points p = edge_points();
+    std::vector<float> ref(p.size());
+    for (size_t k = 0; k < p.size(); ++k) ref[k] = wc::noise3(p.x[k], p.y[k], p.z[k]);
+    size_t zeros = 0;
+    for (float v : ref) zeros += v == 0.0f;
+    CHECK(zeros > 1000);  // lattice points and planes: many zero results to compare signs on
+    for (const wc::SimdTarget& t : wc::supported_simd_targets()) {
+        if (t.vector_bits != 512) continue;
+        const wc::ScopedSimdTarget scope(t);
+        INFO("target " << t.name);
+        std::vector<float> out(p.size());
+        wc::noise3_batch_simd(p.x.data(), p.y.data(), p.z.data(), out.data(), p.size());
+        CHECK(std::memcmp(out.data(), ref.data(), ref.size() * sizeof(float)) == 0);
+    }
+}
