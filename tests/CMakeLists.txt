@@ -26,3 +26,11 @@ target_link_libraries(wetcloth_app_tests PRIVATE wetcloth_engine Catch2::Catch2 
 target_compile_definitions(wetcloth_app_tests PRIVATE ${WETCLOTH_TEST_DEFINITIONS})
 add_dependencies(wetcloth_app_tests wetcloth)
 catch_discover_tests(wetcloth_app_tests TEST_PREFIX "app: ")
+
+# Hard cases (issue 7): the generated malformed-scene corpus (tests/hard/) in the engine tests,
+# which also run the app on each case.
+if(NOT TARGET wetcloth_hard_corpus)
+  add_subdirectory(hard)
+endif()
+target_link_libraries(wetcloth_engine_tests PRIVATE wetcloth_hard_corpus)
+add_dependencies(wetcloth_engine_tests wetcloth)
