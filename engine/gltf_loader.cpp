@@ -34,6 +34,7 @@
 #include <glm/mat4x4.hpp>
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -418,6 +419,84 @@ private:
         }
     }
 
+    // tinygltf keeps a property's default when the JSON holds something else ("mode": "TRIANGLES"
+    // draws triangles, "material": -3 the default material, "mesh": -2 nothing): every index,
+    // count and mode tinygltf reads as an integer must be one, in its range.
+    void check_index_fields(const json& doc) const {
+        const auto index = [&](const json& object, const char* key, const std::string& where, int64_t hi = INT32_MAX) {
+            const json* v = member(object, key);
+            if (!v) return;
+            if (!v->is_number_integer() || v->get<int64_t>() < 0 || v->get<int64_t>() > hi) {
+                fail(where + " " + key + " " + v->dump().substr(0, 60) + " is not " +
+                     (hi == INT32_MAX ? std::string("a non-negative integer") : "an integer in 0.." + std::to_string(hi)));
+            }
+        };
+        const auto index_list = [&](const json& object, const char* key, const std::string& where) {
+            const json* v = member(object, key);
+            if (!v || !v->is_array()) return;
+            for (size_t k = 0; k < v->size(); ++k) {
+                const json& e = (*v)[k];
+                if (!e.is_number_integer()) fail(where + " " + key + "[" + std::to_string(k) + "] " + e.dump().substr(0, 60) + " is not an integer");
+            }
+        };
+        const auto each = [&](const char* array, const char* singular, const auto& check) {
+            const json* list = member(doc, array);
+            if (!list || !list->is_array()) return;
+            for (size_t i = 0; i < list->size(); ++i) check((*list)[i], std::string(singular) + " " + std::to_string(i));
+        };
+        index(doc, "scene", "the file's");
+        each("scenes", "scene", [&](const json& o, const std::string& w) { index_list(o, "nodes", w); });
+        each("nodes", "node", [&](const json& o, const std::string& w) {
+            for (const char* k : {"mesh", "skin", "camera"}) index(o, k, w);
+            index_list(o, "children", w);
+        });
+        each("meshes", "mesh", [&](const json& m, const std::string& w) {
+            const json* primitives = member(m, "primitives");
+            if (!primitives || !primitives->is_array()) return;
+            for (size_t p = 0; p < primitives->size(); ++p) {
+                const json& prim = (*primitives)[p];
+                const std::string where = w + " primitive " + std::to_string(p);
+                if (const json* mode = member(prim, "mode");
+                    mode && !(mode->is_number_integer() && mode->get<int64_t>() >= 0 && mode->get<int64_t>() <= TINYGLTF_MODE_TRIANGLE_FAN)) {
+                    fail(where + " has unknown mode " + mode->dump().substr(0, 60));
+                }
+                index(prim, "indices", where);
+                index(prim, "material", where);
+                if (const json* attributes = member(prim, "attributes"); attributes && attributes->is_object()) {
+                    for (auto it = attributes->begin(); it != attributes->end(); ++it) index(*attributes, it.key().c_str(), where + " attribute");
+                }
+            }
+        });
+        each("accessors", "accessor", [&](const json& o, const std::string& w) {
+            for (const char* k : {"bufferView", "byteOffset", "componentType", "count"}) index(o, k, w);
+        });
+        each("bufferViews", "bufferView", [&](const json& o, const std::string& w) {
+            for (const char* k : {"buffer", "byteOffset", "byteLength", "byteStride"}) index(o, k, w);
+        });
+        each("buffers", "buffer", [&](const json& o, const std::string& w) { index(o, "byteLength", w); });
+        each("images", "image", [&](const json& o, const std::string& w) { index(o, "bufferView", w); });
+        each("textures", "texture", [&](const json& o, const std::string& w) {
+            index(o, "source", w);
+            index(o, "sampler", w);
+        });
+        each("samplers", "sampler", [&](const json& o, const std::string& w) {
+            for (const char* k : {"magFilter", "minFilter", "wrapS", "wrapT"}) index(o, k, w);
+        });
+        each("skins", "skin", [&](const json& o, const std::string& w) {
+            index(o, "inverseBindMatrices", w);
+            index(o, "skeleton", w);
+            index_list(o, "joints", w);
+        });
+        each("materials", "material", [&](const json& o, const std::string& w) {
+            const json* pbr = member(o, "pbrMetallicRoughness");
+            const json* info = pbr ? member(*pbr, "baseColorTexture") : nullptr;
+            if (info) {
+                index(*info, "index", w + " baseColorTexture");
+                index(*info, "texCoord", w + " baseColorTexture");
+            }
+        });
+    }
+
     // What tinygltf would open is checked before it runs: URIs (it opens any path it is given),
     // buffer view ranges (it copies image bytes from them unchecked), the version and the
     // required extensions.
@@ -454,6 +533,8 @@ private:
                 }
             }
         }
+
+        check_index_fields(doc);
 
         std::vector<uint64_t> buffer_bytes;
         std::set<std::string> opened;  // canonical paths of files that must be read
