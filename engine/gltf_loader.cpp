@@ -547,8 +547,10 @@ private:
                 const json* uri = member(b, "uri");
                 if (!uri || !uri->is_string()) continue;
                 fs::path resolved;
+                const std::string name = "buffer " + std::to_string(i) + " uri " + quoted(uri->get<std::string>());
                 const std::string problem = guard_->check_uri(uri->get<std::string>(), &resolved);
-                if (!problem.empty()) fail("buffer " + std::to_string(i) + " uri " + quoted(uri->get<std::string>()) + " " + problem);
+                if (!problem.empty()) fail(name + " " + problem);
+                check_data_uri(uri->get<std::string>(), name);
                 if (!resolved.empty()) opened.insert(resolved.string());
             }
         }
@@ -603,6 +605,7 @@ private:
             fs::path resolved;
             const std::string problem = guard_->check_uri(uri->get<std::string>(), &resolved);
             if (!problem.empty()) fail("image " + std::to_string(i) + " uri " + quoted(uri->get<std::string>()) + " " + problem);
+            check_data_uri(uri->get<std::string>(), "image " + std::to_string(i) + " uri " + quoted(uri->get<std::string>()));
             if (resolved.empty()) continue;
             image_paths_[i] = resolved;
             if (images_.wanted[i]) {
@@ -613,6 +616,16 @@ private:
         }
         for (const std::string& p : unused_paths)
             if (!opened.count(p)) fs_state_.skip.insert(p);
+    }
+
+    // A data: URI passes the guard, but tinygltf decodes only base64 ones with certain MIME
+    // types and takes any other for a file name ("File not found : data:,hello").
+    void check_data_uri(const std::string& uri, const std::string& name) const {
+        if (uri.size() < 5 || !std::equal(uri.begin(), uri.begin() + 5, "data:", [](char a, char b) { return std::tolower(static_cast<unsigned char>(a)) == b; })) return;
+        if (!tinygltf::IsDataURI(uri)) {
+            fail(name + " is a data: URI that tinygltf cannot decode (only base64 ones of type application/octet-stream, "
+                        "application/gltf-buffer, image/png or image/jpeg)");
+        }
     }
 
     void load_with_tinygltf() {
