@@ -551,7 +551,12 @@ private:
                 const std::string problem = guard_->check_uri(uri->get<std::string>(), &resolved);
                 if (!problem.empty()) fail(name + " " + problem);
                 check_data_uri(uri->get<std::string>(), name);
-                if (!resolved.empty()) opened.insert(resolved.string());
+                if (!resolved.empty()) {
+                    // tinygltf says "File not found" for a folder or a FIFO too.
+                    const std::string unreadable = file_problem(resolved);
+                    if (!unreadable.empty()) fail(name + ": " + unreadable);
+                    opened.insert(resolved.string());
+                }
             }
         }
         const json* views = member(doc, "bufferViews");
@@ -626,6 +631,16 @@ private:
             fail(name + " is a data: URI that tinygltf cannot decode (only base64 ones of type application/octet-stream, "
                         "application/gltf-buffer, image/png or image/jpeg)");
         }
+    }
+
+    // Why a file named by a URI cannot be read, or empty when it can.
+    static std::string file_problem(const fs::path& path) {
+        std::error_code ec;
+        const fs::file_status status = fs::status(path, ec);
+        if (ec || !fs::exists(status)) return "no such file";
+        if (fs::is_directory(status)) return "is a directory";
+        if (!fs::is_regular_file(status)) return "is not a regular file";
+        return {};
     }
 
     void load_with_tinygltf() {
@@ -875,8 +890,8 @@ private:
         std::vector<unsigned char>& bytes = images_.bytes[static_cast<size_t>(image_index)];
         if (bytes.empty()) {
             const fs::path& p = image_paths_[static_cast<size_t>(image_index)];
-            std::error_code ec;
-            if (!p.empty() && !fs::exists(p, ec)) fail(what + " (used by " + label + ") cannot be read: no such file");
+            const std::string unreadable = p.empty() ? std::string() : file_problem(p);
+            if (!unreadable.empty()) fail(what + " (used by " + label + ") cannot be read: " + unreadable);
             fail(what + " (used by " + label + ") has no data");
         }
         if (!is_png(bytes) && !is_jpeg(bytes)) fail(what + " is neither a PNG nor a JPEG file");
