@@ -269,7 +269,16 @@ void Renderer::Impl::vertex_stage() {
                 out.clip[k] = c;
                 out.world_normal[k] = normal_matrix * nrm[k];
                 uint16_t code = 0;
-                if (!(std::isfinite(c.x) && std::isfinite(c.y) && std::isfinite(c.z) && std::isfinite(c.w))) {
+                // A NaN or Inf anywhere the shading reads (position, normal, uv) drops the
+                // vertex's triangles; they are counted, and the rest of the frame renders.
+                const glm::vec3& n = out.world_normal[k];
+                const glm::vec2& uv = mesh.uvs[k];
+                const glm::vec3& p = mesh.positions[k];
+                const float sum = (c.x + c.y + c.z + c.w) + (n.x + n.y + n.z) + (uv.x + uv.y) + (p.x + p.y + p.z);
+                if (!std::isfinite(sum) &&
+                    !(std::isfinite(c.x) && std::isfinite(c.y) && std::isfinite(c.z) && std::isfinite(c.w) &&
+                      std::isfinite(n.x) && std::isfinite(n.y) && std::isfinite(n.z) && std::isfinite(uv.x) &&
+                      std::isfinite(uv.y) && std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z))) {
                     out.outcode[k] = kOutNonFinite;
                     continue;
                 }
