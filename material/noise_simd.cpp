@@ -942,6 +942,7 @@ namespace {
 // getter, so ScopedSimdTarget keeps it here to restore nested scopes.
 int64_t g_forced_targets = 0;
 
+// What the dispatched code says about the target it runs on.
 SimdTarget describe_active(int64_t id) {
     SimdTarget t;
     t.id = id;
@@ -951,31 +952,71 @@ SimdTarget describe_active(int64_t id) {
     return t;
 }
 
+// The same from the target's id alone, so that listing the targets never redirects the
+// process's dispatch (the test "simd targets list ..." checks it against describe_active).
+// Scalable targets (SVE, RVV) have no fixed width: those ask their code under a mock.
+SimdTarget describe(int64_t id) {
+    SimdTarget t;
+    t.id = id;
+    t.name = hwy::TargetName(id);
+    t.lookup = "scalar hash from pair tables, vector floats";
+    switch (id) {
+#if HWY_ARCH_X86
+        case HWY_AVX3_DL:
+            t.vector_bits = 512;
+            t.lookup = "byte permutes in registers (vpermi2b)";
+            return t;
+        case HWY_AVX3:
+            t.vector_bits = 512;
+            t.lookup = "word permutes in registers (vpermi2w)";
+            return t;
+        case HWY_AVX2:
+            t.vector_bits = 256;
+            return t;
+        case HWY_SSE4:
+        case HWY_SSSE3:
+            t.vector_bits = 128;
+            return t;
+#endif
+#if HWY_ARCH_ARM
+        case HWY_NEON:
+            t.vector_bits = 128;
+            return t;
+#endif
+        case HWY_EMU128:
+            t.vector_bits = 128;
+            return t;
+        case HWY_SCALAR:
+            t.vector_bits = 32;
+            t.lookup = "scalar hash from pair tables, scalar floats";
+            return t;
+        default: {
+            hwy::SetSupportedTargetsForTest(id);
+            const SimdTarget d = describe_active(id);
+            hwy::SetSupportedTargetsForTest(g_forced_targets);
+            return d;
+        }
+    }
+}
+
 }  // namespace
 
 const std::vector<SimdTarget>& supported_simd_targets() {
     static const std::vector<SimdTarget> targets = [] {
         std::vector<SimdTarget> list;
-        // Ask with no mock in force, then put back whatever a caller had set.
-        hwy::SetSupportedTargetsForTest(0);
+        // hwy::SupportedTargets() honours a mock: ask with none in force, then put it back.
+        const bool mocked = g_forced_targets != 0;
+        if (mocked) hwy::SetSupportedTargetsForTest(0);
         const int64_t mask = hwy::SupportedTargets() & HWY_TARGETS;
-        for (int64_t rest = mask; rest != 0; rest &= rest - 1) {
-            const int64_t id = rest & -rest;  // lowest bit first: the best target first
-            hwy::SetSupportedTargetsForTest(id);
-            list.push_back(describe_active(id));
-        }
-        hwy::SetSupportedTargetsForTest(g_forced_targets);
+        if (mocked) hwy::SetSupportedTargetsForTest(g_forced_targets);
+        for (int64_t rest = mask; rest != 0; rest &= rest - 1)
+            list.push_back(describe(rest & -rest));  // lowest bit first: the best target first
         return list;
     }();
     return targets;
 }
 
-SimdTarget active_simd_target() {
-    const int64_t id = HWY_DYNAMIC_DISPATCH(ActiveTarget)();
-    for (const SimdTarget& t : supported_simd_targets())
-        if (t.id == id) return t;
-    return describe_active(id);
-}
+SimdTarget active_simd_target() { return describe_active(HWY_DYNAMIC_DISPATCH(ActiveTarget)()); }
 
 const SimdTarget* find_simd_target(std::string_view name) {
     for (const SimdTarget& t : supported_simd_targets())

@@ -98,6 +98,12 @@ TEST_CASE("simd targets list the best first and ScopedSimdTarget forces and rest
         INFO(t.name << " " << t.vector_bits << " bits: " << t.lookup);
         CHECK(t.vector_bits >= 32);
         CHECK(std::string(t.lookup).size() > 0);
+        // The list's description (from the target id) is what the target's own code reports.
+        const wc::ScopedSimdTarget scope(t);
+        const wc::SimdTarget active = wc::active_simd_target();
+        CHECK(active.id == t.id);
+        CHECK(active.vector_bits == t.vector_bits);
+        CHECK(std::string(active.lookup) == t.lookup);
     }
     CHECK(wc::active_simd_target().id == targets.front().id);
     {
