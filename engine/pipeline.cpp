@@ -35,22 +35,29 @@ const char* shading_mode_name(ShadingMode mode) {
 
 const char* kernel_path_name(KernelPath path) { return path == KernelPath::Simd ? "simd" : "reference"; }
 
-bool parse_kernel_path(const std::string& text, KernelPath& path) {
-    for (KernelPath p : {KernelPath::Simd, KernelPath::Reference})
-        if (text == kernel_path_name(p)) {
-            path = p;
+namespace {
+
+// Finds the value among `all` whose name is `text`.
+template <class E, size_t N>
+bool parse_named(const std::string& text, const E (&all)[N], const char* (*name)(E), E& out) {
+    for (E value : all)
+        if (text == name(value)) {
+            out = value;
             return true;
         }
     return false;
 }
 
+}  // namespace
+
+bool parse_kernel_path(const std::string& text, KernelPath& path) {
+    const KernelPath all[] = {KernelPath::Simd, KernelPath::Reference};
+    return parse_named(text, all, kernel_path_name, path);
+}
+
 bool parse_shading_mode(const std::string& text, ShadingMode& mode) {
-    for (ShadingMode m : {ShadingMode::Analytic, ShadingMode::WetMask})
-        if (text == shading_mode_name(m)) {
-            mode = m;
-            return true;
-        }
-    return false;
+    const ShadingMode all[] = {ShadingMode::Analytic, ShadingMode::WetMask};
+    return parse_named(text, all, shading_mode_name, mode);
 }
 
 void validate_settings(const RenderSettings& s) {
