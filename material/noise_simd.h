@@ -95,9 +95,10 @@ SimdTarget best_simd_target_up_to(int max_bits);
 
 // Forces dispatch to one supported target for the object's lifetime, then restores what was
 // in force before (scopes nest). It wraps hwy::SetSupportedTargetsForTest, which is
-// process-wide: it redirects every Highway kernel of the process (engine's included), and it
-// must not run while another thread is inside a dispatched kernel. For tests, benchmarks and
-// device models, not for production threads.
+// process-wide: it redirects every Highway kernel of the process (engine's included; a module
+// not compiled for the forced target, e.g. one without HWY_WANT_AVX3_DL under AVX3_DL, runs
+// its SCALAR code meanwhile), and it must not run while another thread is inside a dispatched
+// kernel. For tests, benchmarks and device models, not for production threads.
 class ScopedSimdTarget {
 public:
     explicit ScopedSimdTarget(const SimdTarget& target);
