@@ -8,6 +8,7 @@
 
 #include <glm/geometric.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <string>
@@ -57,14 +58,15 @@ wc::Frame render(const wc::Scene& scene, int width, int height) {
 
 }  // namespace
 
-// Input: a quad on z = -1 of half-size 1e10 (two triangles, 2.5e10 times the visible height),
-// 64x48. Observed: 1536 of 3072 pixels covered; one triangle of the quad is lost: clipping it
-// against the guard band in float puts the new vertices ~1e3 guard-band units off the plane
-// (rounding of in + t (out - in) with |out - in| ~ 5e10), so setup_triangle's |sx| < 65536
-// check rejects it. From half-size 1e10 on (1e9 still works). Expected: every pixel covered
-// exactly once (or, past a documented coordinate limit, a clear refusal counted somewhere).
+// Input: a quad on z = -1 of half-size 1e30 (two triangles), 64x48. Observed: 1536 of 3072
+// pixels covered: one triangle of the quad is lost. Clipping it against the guard band in float
+// puts the new vertices far off the plane (rounding of in + t (out - in) with |out - in| ~ 5e30;
+// in double the same happens past ~1e17), so setup_triangle's |sx| < 65536 check rejects it.
+// (At 8bf3ab0 this began at half-size 1e10; the clipping rewrite since moved it past 1e12.)
+// Expected: every pixel covered exactly once, or, past a documented coordinate limit, a
+// refusal that is counted (not a silently missing half of the screen).
 TEST_CASE("pending: quads 1e10 to 1e30 times the screen cover every pixel exactly once", "[hard][pending][clip]") {
-    for (float half : {1e10f, 1e12f, 1e30f}) {
+    for (float half : {1e10f, 1e12f, 1e20f, 1e30f}) {
         const wc::Scene scene =
             scene_with({{-half, -half, -1}, {half, -half, -1}, {half, half, -1}, {-half, half, -1}}, {0, 1, 2, 0, 2, 3},
                        std::vector<glm::vec3>(4, glm::vec3(0, 0, 1)), std::vector<glm::vec2>(4, glm::vec2(0.5f)));
@@ -75,36 +77,39 @@ TEST_CASE("pending: quads 1e10 to 1e30 times the screen cover every pixel exactl
     }
 }
 
-// Input: two triangles side by side; one vertex of the second has a NaN normal (or a NaN uv).
-// Observed: the triangle is drawn (the kernels fall back to n = v for its whole area, or to
-// noise 0 for the mask) and triangles_nonfinite is 0. Expected (issue 7): a triangle with a
-// NaN or infinite vertex attribute is dropped and counted in FrameCounters::triangles_nonfinite,
-// like a NaN position, and the rest of the frame renders.
-TEST_CASE("pending: a NaN normal or uv drops its triangle and counts it as non-finite", "[hard][pending][nonfinite]") {
-    const std::vector<glm::vec3> pos = {{-0.3f, -0.2f, -1}, {0.0f, -0.2f, -1}, {-0.15f, 0.2f, -1}, {0.3f, -0.2f, -1}, {0.15f, 0.2f, -1}};
-    const std::vector<uint32_t> idx = {0, 1, 2, 1, 3, 4};
-    const std::vector<glm::vec3> normals(5, glm::vec3(0, 0, 1));
-    const std::vector<glm::vec2> uvs = {{0, 0}, {1, 0}, {0.5f, 1}, {0, 0}, {1, 1}};
-    const wc::Frame clean = render(scene_with(pos, idx, normals, uvs), 64, 48);
-    // The first triangle alone: what the frame should show when the second is dropped.
-    const wc::Frame first = render(scene_with(pos, {0, 1, 2}, normals, uvs), 64, 48);
-    REQUIRE(first.counters.shaded_pixels > 0);
-    REQUIRE(clean.counters.shaded_pixels > first.counters.shaded_pixels);
-    for (int which = 0; which < 4; ++which) {
-        std::vector<glm::vec3> n = normals;
-        std::vector<glm::vec2> t = uvs;
-        const char* what[] = {"NaN normal", "infinite normal", "NaN uv", "infinite uv"};
-        if (which == 0) n[3].x = kNaN;
-        if (which == 1) n[3].z = std::numeric_limits<float>::infinity();
-        if (which == 2) t[4].y = kNaN;
-        if (which == 3) t[4].x = -std::numeric_limits<float>::infinity();
-        const wc::Frame f = render(scene_with(pos, idx, n, t), 64, 48);
-        INFO(what[which]);
-        for (float x : f.rgb) REQUIRE(std::isfinite(x));
-        CHECK(f.counters.triangles_nonfinite == 1);
-        CHECK(f.counters.shaded_pixels == first.counters.shaded_pixels);
-        size_t differ = 0;
-        for (size_t i = 0; i < f.rgb.size(); ++i) differ += f.rgb[i] != first.rgb[i];
-        CHECK(differ == 0);
+// Input: a triangle under an instance matrix of uniform scale 1e-20 (its mesh 1e20 times larger,
+// so the world triangle is the same) or 1e20 (mesh 1e-20 times smaller), t = 2. Observed:
+// nothing is drawn (0 of 1920 pixels, triangles_nonfinite = 1): the normal matrix is
+// glm::inverseTranspose(mat3(world)), whose determinant (1e-60 or 1e60) leaves float's range,
+// so every world normal is NaN and the vertex stage drops the triangle as non-finite (before
+// d572b3e it was drawn with the n = v fallback). Scales up to 1e+-12 are fine
+// (test_hard_render.cpp). Expected: any finite invertible world matrix shades like scale 1,
+// e.g. with the cofactor matrix (no division by the determinant) or a matrix normalized first.
+TEST_CASE("pending: instance scales of 1e-20 and 1e20 shade like scale 1", "[hard][pending][normals]") {
+    const auto frame_at_scale = [](float s) {
+        const float inv = 1.0f / s;
+        wc::Scene scene = scene_with({{-2 * inv, -2 * inv, -inv}, {2 * inv, -2 * inv, -inv}, {0, 2 * inv, -inv}}, {0, 1, 2},
+                                     {glm::normalize(glm::vec3(0.3f, -0.2f, 1.0f)), glm::vec3(0, 0, 1),
+                                      glm::normalize(glm::vec3(-0.2f, 0.1f, 1.0f))},
+                                     {{0, 0}, {1, 0}, {0.5f, 1}});
+        scene.instances[0].world = glm::mat4(glm::mat3(s));
+        wc::Renderer renderer(scene);
+        wc::RenderSettings settings;
+        settings.width = 48, settings.height = 40, settings.threads = 1, settings.time = 2.0;
+        wc::Frame frame;
+        renderer.render(settings, frame);
+        return frame;
+    };
+    const wc::Frame one = frame_at_scale(1.0f);
+    for (float s : {1e-20f, 1e20f}) {
+        const wc::Frame f = frame_at_scale(s);
+        INFO("instance scale " << s);
+        CHECK(f.counters.triangles_nonfinite == 0);
+        CHECK(f.counters.shaded_pixels == one.counters.shaded_pixels);
+        if (f.counters.shaded_pixels != one.counters.shaded_pixels) continue;
+        double worst = 0.0;
+        for (size_t i = 0; i < f.rgb.size(); ++i)
+            worst = std::max(worst, std::fabs(double(f.rgb[i]) - one.rgb[i]) / (1e-3 + std::fabs(double(one.rgb[i]))));
+        CHECK(worst < 1e-3);
     }
 }

@@ -398,6 +398,37 @@ TEST_CASE("hard: NaN and infinite positions drop only their triangles and are co
     CHECK(f.counters.shaded_pixels > 0);
 }
 
+TEST_CASE("hard: a NaN or infinite normal or uv drops its triangle and counts it as non-finite", "[hard][render][nonfinite]") {
+    // Two triangles side by side; one vertex of the second gets the bad attribute.
+    const std::vector<glm::vec3> pos = {{-0.3f, -0.2f, -1}, {0.0f, -0.2f, -1}, {-0.15f, 0.2f, -1}, {0.3f, -0.2f, -1}, {0.15f, 0.2f, -1}};
+    const std::vector<uint32_t> idx = {0, 1, 2, 1, 3, 4};
+    const std::vector<glm::vec3> normals(5, glm::vec3(0, 0, 1));
+    const std::vector<glm::vec2> uvs = {{0, 0}, {1, 0}, {0.5f, 1}, {0, 0}, {1, 1}};
+    Builder first_only;
+    first_only.add(pos, {0, 1, 2}, normals, uvs);
+    const wc::Frame first = render(first_only.scene, 64, 48);
+    REQUIRE(first.counters.shaded_pixels > 0);
+    const char* what[] = {"NaN normal", "infinite normal", "NaN uv", "infinite uv"};
+    for (int which = 0; which < 4; ++which) {
+        std::vector<glm::vec3> n = normals;
+        std::vector<glm::vec2> t = uvs;
+        if (which == 0) n[3].x = kNaN;
+        if (which == 1) n[3].z = kInf;
+        if (which == 2) t[4].y = kNaN;
+        if (which == 3) t[4].x = -kInf;
+        Builder b;
+        b.add(pos, idx, n, t);
+        const wc::Frame f = render(b.scene, 64, 48);
+        require_sane(f, b.scene, what[which]);
+        INFO(what[which]);
+        CHECK(f.counters.triangles_nonfinite == 1);
+        CHECK(f.counters.shaded_pixels == first.counters.shaded_pixels);
+        size_t differ = 0;
+        for (size_t i = 0; i < f.rgb.size(); ++i) differ += f.rgb[i] != first.rgb[i];
+        CHECK(differ == 0);
+    }
+}
+
 TEST_CASE("hard: NaN and huge uvs and a NaN camera or light keep the frame finite", "[hard][render][nonfinite]") {
     const int w = 40, h = 30;
     for (glm::vec2 uv : {glm::vec2(kNaN, 0.0f), glm::vec2(0.0f, kInf), glm::vec2(1e30f, -1e30f), glm::vec2(4e4f, 4e4f)}) {
