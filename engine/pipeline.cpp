@@ -172,6 +172,7 @@ struct Renderer::Impl {
     std::vector<uint32_t> tile_offsets, tile_fill;
     std::vector<const BinnedTriangle*> tile_triangles;
     tbb::enumerable_thread_specific<TileScratch> scratch;
+    std::unique_ptr<tbb::global_control> allow_threads;
     std::unique_ptr<tbb::task_arena> arena;
     int arena_threads = -1;
 
@@ -539,11 +540,14 @@ void Renderer::render(const RenderSettings& settings, Frame& frame) {
     Impl& im = *impl_;
     auto frame_start = Clock::now();
     int threads = settings.threads > 0 ? settings.threads : tbb::info::default_concurrency();
-    // TBB caps workers at the core count unless told otherwise; a user asking for more threads
-    // (oversubscription, or the determinism tests) gets them.
-    tbb::global_control allow(tbb::global_control::max_allowed_parallelism,
-                              size_t(std::max(threads, tbb::info::default_concurrency())));
     if (!im.arena || im.arena_threads != threads) {
+        // TBB caps workers at the core count unless told otherwise; a user asking for more
+        // threads (oversubscription, or the determinism tests) gets them. Kept for the
+        // renderer's life: changing the limit every frame would churn TBB's worker pool.
+        im.allow_threads.reset();
+        if (threads > tbb::info::default_concurrency())
+            im.allow_threads =
+                std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, size_t(threads));
         im.arena = std::make_unique<tbb::task_arena>(threads);
         im.arena_threads = threads;
     }
