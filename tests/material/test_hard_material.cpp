@@ -605,3 +605,28 @@ TEST_CASE("hard: noise coordinates up to 1e5 agree with the double path at the s
     }
     CHECK(worst_static < 4e-6);
 }
+
+TEST_CASE("hard: Schlick's factor stays non-negative when rounding puts v.h above 1", "[hard][brdf][clamp]") {
+    // h = normalize(v + l) for nearly equal v and l can give dot(v, h) = 1 + ulp in float; with
+    // S = 0 (F0 = 0), F = (1 - v.h)^5 must not turn negative (fuzz_shade finding). v.h is
+    // clamped to [0, 1].
+    std::mt19937 rng(12);
+    std::normal_distribution<float> normal(0.0f, 1.0f);
+    int above_one = 0;
+    for (int k = 0; k < 200000 && above_one < 50; ++k) {
+        glm::vec3 v = glm::normalize(glm::vec3(normal(rng), normal(rng), std::fabs(normal(rng)) + 0.1f));
+        glm::vec3 l = glm::normalize(v + 1e-4f * glm::vec3(normal(rng), normal(rng), normal(rng)));
+        glm::vec3 h = v + l;
+        h = h * (1.0f / std::sqrt(dot3(h, h)));
+        if (!(dot3(v, h) > 1.0f)) continue;
+        ++above_one;
+        INFO("v.h = " << dot3(v, h));
+        for (float R : {0.0f, 0.5f, 1.0f}) {
+            REQUIRE(wc::cook_torrance_cos(kUp, v, l, R, 0.0f) >= 0.0f);
+            const glm::vec3 f = wc::brdf_cos(kUp, v, l, glm::vec3(0.0f), R, 0.0f, 1.0f, 1.0f);
+            REQUIRE(f.x >= 0.0f);
+        }
+    }
+    CHECK(above_one >= 10);  // the case was reached
+    CHECK(wc::f_schlick(1.0f, 0.0f) == 0.0f);
+}
