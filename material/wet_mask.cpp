@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "material/noise.h"
 
@@ -11,7 +12,9 @@ namespace wc {
 
 WetFrame make_wet_frame(const WetParams& params, double t) {
     WetFrame frame;
-    frame.time = static_cast<float>(t);
+    // t beyond float's range (eval accepts any finite t) saturates: w = (t + moving) - static
+    // stays finite and above 1, so M = 1 - D as for every t > 1.
+    frame.time = static_cast<float>(std::min(t, static_cast<double>(std::numeric_limits<float>::max())));
     const double drift[3] = {params.drift.x, params.drift.y, params.drift.z};
     for (int i = 0; i < 3; ++i) {
         // F_a s_i t in double: in float it would keep only ~7 digits, and t is unbounded.

@@ -630,3 +630,21 @@ TEST_CASE("hard: Schlick's factor stays non-negative when rounding puts v.h abov
     CHECK(above_one >= 10);  // the case was reached
     CHECK(wc::f_schlick(1.0f, 0.0f) == 0.0f);
 }
+
+TEST_CASE("hard: a time past float's range keeps the float path finite", "[hard][wet][time]") {
+    // `wetcloth eval` accepts any finite t; the float path took float(t) = inf for t > 3.4e38
+    // and printed w = inf (fuzz_eval finding). The float time saturates at FLT_MAX: w stays
+    // finite and above 1, so M = 1 - D as for any t > 1.
+    const wc::WetParams params;
+    for (double t : {3.5e38, 1e57, 1e300, std::numeric_limits<double>::max()}) {
+        const wc::WetFrame frame = wc::make_wet_frame(params, t);
+        INFO("t = " << t);
+        REQUIRE(std::isfinite(frame.time));
+        const glm::vec3 p(0.3f, -0.2f, 0.1f);
+        const float w = wc::mask_threshold(frame.time, wc::moving_term(params, frame, p), wc::static_term(params, p));
+        REQUIRE(std::isfinite(w));
+        REQUIRE(w > 1.0f);
+        REQUIRE(wc::mask_M(0.4f, w) == 1.0f - 0.4f);
+    }
+    CHECK(wc::make_wet_frame(params, 3e38).time == 3e38f);
+}
