@@ -30,3 +30,9 @@ if(WETCLOTH_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
+
+# libFuzzer targets (tests/fuzz/, README "Fuzzing"): clang only, off by default.
+option(WETCLOTH_FUZZ "Build the libFuzzer targets (needs clang; instruments the whole build)" OFF)
+if(WETCLOTH_FUZZ)
+  add_subdirectory(tests/fuzz)
+endif()

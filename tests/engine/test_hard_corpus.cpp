@@ -199,3 +199,39 @@ TEST_CASE("corpus: the valid seeds and the stress cases load and render a finite
         CHECK(seconds < kSecondsLimit);
     }
 }
+
+TEST_CASE("corpus: every saved fuzz reproducer of the scene target loads or fails with one line", "[hard][corpus][fuzz]") {
+    // tests/fuzz/regressions/scene: inputs that crashed wetcloth_fuzz_scene once, replayed the way
+    // the fuzzer runs them (next to fuzz_folder_files(), rendered at 16x16 on one thread).
+    const fs::path saved = fs::path(WETCLOTH_TEST_DATA_DIR) / ".." / "fuzz" / "regressions" / "scene";
+    REQUIRE(fs::is_directory(saved));
+    const fs::path root = wc::test::temp_dir("fuzz-regressions");
+    for (const wc::hard::File& f : wc::hard::fuzz_folder_files()) {
+        std::ofstream out(root / f.path, std::ios::binary);
+        out.write(reinterpret_cast<const char*>(f.bytes.data()), std::streamsize(f.bytes.size()));
+    }
+    int replayed = 0;
+    for (const fs::directory_entry& e : fs::directory_iterator(saved)) {
+        if (!e.is_regular_file() || e.path().filename().string()[0] == '.' || e.path().extension() == ".md") continue;
+        std::ifstream in(e.path(), std::ios::binary);
+        const std::string bytes((std::istreambuf_iterator<char>(in)), {});
+        const fs::path input = root / (bytes.rfind("glTF", 0) == 0 ? "in.glb" : "in.gltf");
+        std::ofstream(input, std::ios::binary | std::ios::trunc) << bytes;
+        INFO(e.path().filename().string());
+        try {
+            const wc::Scene s = wc::load_gltf(input.string());
+            wc::Renderer renderer(s);
+            wc::RenderSettings settings;
+            settings.width = 16, settings.height = 16, settings.threads = 1, settings.time = s.time.value_or(0.3);
+            wc::Frame frame;
+            renderer.render(settings, frame);
+            for (float x : frame.rgb) REQUIRE(std::isfinite(x));
+        } catch (const wc::Error& e) {
+            const std::string message = e.what();
+            CHECK(message.find('\n') == std::string::npos);
+            CHECK(message.rfind(input.string() + ": ", 0) == 0);
+        }
+        ++replayed;
+    }
+    CHECK(replayed >= 1);
+}
