@@ -15,7 +15,7 @@ inline float dot3(glm::vec3 a, glm::vec3 b) { return (a.x * b.x + a.y * b.y) + a
 constexpr float kMinHalfVectorLength2 = 1.0e-12f;
 
 // The specular lobe D_GGX V F for unit n, v, l, and max(n.l, 0), with every clamp of the model:
-// n.l and n.h at 0, v.h to [0, 1], n.v at kMinNdotV, alpha at kMinGgxAlpha.
+// n.l at 0, n.h and v.h to [0, 1], n.v at kMinNdotV, alpha at kMinGgxAlpha.
 struct Lobe {
     float specular;  // D V F
     float n_dot_l;   // max(n.l, 0)
@@ -32,7 +32,9 @@ inline Lobe specular_lobe(glm::vec3 n, glm::vec3 v, glm::vec3 l, float roughness
     }
     const float n_dot_l = std::fmax(dot3(n, l), 0.0f);
     const float n_dot_v = std::fmax(dot3(n, v), kMinNdotV);
-    const float n_dot_h = std::fmax(dot3(n, h), 0.0f);
+    // n.h in [0, 1]: n and h are unit to within an ulp or two, and n.h = 1 + ulp would push
+    // D_GGX's d = n.h^2 (a^2 - 1) + 1 below a^2 (D up to several times its peak 1 / (pi a^2)).
+    const float n_dot_h = std::fmin(std::fmax(dot3(n, h), 0.0f), 1.0f);
     // v.h in [0, 1]: for v close to l, rounding can give 1 + ulp, and (1 - v.h)^5 < 0 would make
     // F, and with F0 = 0 the radiance, slightly negative.
     const float v_dot_h = std::fmin(std::fmax(dot3(v, h), 0.0f), 1.0f);

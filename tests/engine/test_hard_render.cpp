@@ -104,14 +104,14 @@ wc::Frame render(const wc::Scene& scene, int width, int height, double t = 0.3, 
 }
 
 // The largest radiance the analytic model can return for colours in [0, 1]: per light
-// E (k_d / pi + k_s D_max V_max) with D_max = 1 / (pi a^2), V n.l <= 0.5 / a at the alpha floor,
+// E (k_d / pi + k_s D_max V_max) with D_max = 1.07 / (pi a^2), V n.l <= 0.5 / a at the alpha floor,
 // plus the ambient (README "Clamps of the model").
 double radiance_bound(const wc::Scene& scene) {
     double k_d = 1.0, k_s = 1.0;
     for (const wc::Material& m : scene.materials)
         if (m.wet) k_d = std::max(k_d, double(m.wet_params.k_d)), k_s = std::max(k_s, double(m.wet_params.k_s));
     const double a = wc::kMinGgxAlpha;
-    const double lobe = 1.0 / (kPiD * a * a) * (0.5 / a);
+    const double lobe = 1.07 / (kPiD * a * a) * (0.5 / a);  // 1.07: float rounding of d near n.h = 1
     double bound = 0.0;
     for (const wc::DirectionalLight& l : scene.lights)
         bound += std::max({l.irradiance.x, l.irradiance.y, l.irradiance.z}) * (k_d / kPiD + k_s * lobe);

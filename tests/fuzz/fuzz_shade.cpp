@@ -101,7 +101,9 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     const wc::ShadeOutputs out{outr.data(), outg.data(), outb.data(), mask.data()};
 
     const double a = wc::kMinGgxAlpha;
-    const double lobe = 1.0 / (3.14159265358979 * a * a) * (0.5 / a);
+    // D_GGX <= 1.07 / (pi a^2) (its peak, with the float rounding of a^2 - 1 at the alpha floor),
+    // V n.l <= 0.5 / a, F <= 1 (README "Clamps of the model").
+    const double lobe = 1.07 / (3.14159265358979 * a * a) * (0.5 / a);
     const double bound = (irradiance * (p.k_d / 3.14159265358979 + p.k_s * lobe) + lighting.ambient_radiance.x) * (1.0 + 1e-5);
     const auto check = [&](const char* kernel) {
         for (size_t k = 0; k < n; ++k) {

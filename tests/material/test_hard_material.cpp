@@ -38,10 +38,11 @@ glm::vec3 with_cosine(float cosine, float azimuth) {
 }
 
 // Upper bound of f_CT max(n.l, 0) that the clamps guarantee for F <= 1: D_GGX <= 1 / (pi a^2)
-// (its value at n.h = 1) and V n.l <= 0.5 / sqrt(n.v^2 (1 - a^2) + a^2) <= 0.5 / a.
+// (its value at n.h = 1; 1.07 x that for the float rounding of a^2 - 1 at the alpha floor) and
+// V n.l <= 0.5 / sqrt(n.v^2 (1 - a^2) + a^2) <= 0.5 / a.
 double specular_bound(float roughness) {
     const double a = wc::ggx_alpha(roughness);
-    return 1.0 / (kPiD * a * a) * (0.5 / a);
+    return 1.07 / (kPiD * a * a) * (0.5 / a);
 }
 
 // The specular lobe rebuilt from the public terms with the documented clamps (README "Clamps
@@ -647,4 +648,28 @@ TEST_CASE("hard: a time past float's range keeps the float path finite", "[hard]
         REQUIRE(wc::mask_M(0.4f, w) == 1.0f - 0.4f);
     }
     CHECK(wc::make_wet_frame(params, 3e38).time == 3e38f);
+}
+
+TEST_CASE("hard: n.h above 1 by rounding does not inflate the mirror peak", "[hard][brdf][clamp]") {
+    // n and h = normalize(v + l) are unit only to within an ulp or two, so n.h can be 1 + ulp:
+    // then d = n.h^2 (a^2 - 1) + 1 falls below a^2 = 1e-6 (by 2.4e-7 per ulp) and D_GGX grew by
+    // 1.7x and more (fuzz_shade finding). n.h is clamped to [0, 1]; what is left is the float
+    // rounding of a^2 - 1 near n.h = 1 (at most 3%, so D <= 1.07 / (pi a^2)).
+    std::mt19937 rng(29);
+    std::normal_distribution<float> normal(0.0f, 1.0f);
+    int above_one = 0;
+    double worst = 0.0;
+    for (int k = 0; k < 400000 && above_one < 200; ++k) {
+        const glm::vec3 raw(normal(rng), normal(rng), normal(rng));
+        const glm::vec3 n = raw * (1.0f / std::sqrt(dot3(raw, raw)));
+        glm::vec3 h = n + n;
+        h = h * (1.0f / std::sqrt(dot3(h, h)));
+        if (!(dot3(n, h) > 1.0f)) continue;
+        ++above_one;
+        const double peak = wc::cook_torrance_cos(n, n, n, 0.0f, 1.0f) / (0.25 * 0.08);  // V = 1/4, F = F0 at n.h = 1
+        worst = std::max(worst, peak * kPiD * double(wc::kMinGgxAlpha) * wc::kMinGgxAlpha);
+    }
+    INFO(above_one << " directions with n.h > 1; largest D / (1 / (pi a^2)) = " << worst);
+    CHECK(above_one >= 20);
+    CHECK(worst <= 1.07);
 }
