@@ -362,8 +362,17 @@ void Renderer::Impl::triangle_stage(Chunk& chunk) {
             }
             continue;
         }
-        ++cnt.triangles_clipped;
         std::array<glm::vec4, 3> clip = {iv.clip[i0], iv.clip[i1], iv.clip[i2]};
+        double extent = 0.0, depth = 0.0;
+        for (const glm::vec4& c : clip) {
+            extent = std::max({extent, std::fabs(double(c.x)), std::fabs(double(c.y))});
+            depth = std::max(depth, std::fabs(double(c.w)));
+        }
+        if (!(extent <= kMaxClipRatio * depth)) {
+            ++cnt.triangles_out_of_range;
+            continue;
+        }
+        ++cnt.triangles_clipped;
         int count = clip_triangle(clip, guard_x, guard_y, poly);
         bool any = false;
         for (int i = 1; i + 1 < count; ++i) {
@@ -590,6 +599,7 @@ void Renderer::render(const RenderSettings& settings, Frame& frame) {
         total.triangles_nonfinite += c.triangles_nonfinite;
         total.triangles_culled += c.triangles_culled;
         total.triangles_clipped += c.triangles_clipped;
+        total.triangles_out_of_range += c.triangles_out_of_range;
         total.triangles_setup += c.triangles_setup;
         total.tiles_touched += c.tiles_touched;
         total.blocks_touched += c.blocks_touched;

@@ -40,6 +40,7 @@ struct FrameCounters {
     uint64_t triangles_nonfinite = 0; // dropped: NaN/Inf position after the vertex stage
     uint64_t triangles_culled = 0;    // outside the frustum, back-facing, zero area or between pixel centres
     uint64_t triangles_clipped = 0;   // source triangles that needed homogeneous clipping
+    uint64_t triangles_out_of_range = 0;  // refused: clip coordinates beyond kMaxClipRatio times w
     uint64_t triangles_setup = 0;     // triangles rasterized (after clipping, so may exceed triangles_in)
     uint64_t bin_entries = 0;         // (triangle, tile) pairs
     uint64_t tiles_touched = 0;       // tiles with at least one binned triangle

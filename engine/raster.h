@@ -25,6 +25,12 @@ inline constexpr int kMaxImageSide = 8192;
 // triangles neither overflow fixed point nor get lost.
 inline constexpr float kGuardBandPixels = 16384.0f;
 
+// Largest |x| or |y| of a triangle's clip-space vertices, relative to its largest |w|, that
+// clipping handles exactly (to 1/256 px): past it, interpolation in double between vertices that
+// far apart cannot place the clipped vertices accurately, so such triangles are refused and
+// counted (FrameCounters::triangles_out_of_range) rather than drawn wrong.
+inline constexpr double kMaxClipRatio = 4398046511104.0;  // 2^42
+
 // A vertex after clipping: clip-space position, and its barycentric weights with respect to
 // the source triangle's three vertices (identity for unclipped vertices), so attributes are
 // interpolated from the source vertices whatever clipping did.

@@ -137,7 +137,7 @@ void require_sane(const wc::Frame& frame, const wc::Scene& scene, const std::str
     REQUIRE(c.covered_pixels >= c.shaded_pixels);
     REQUIRE(c.wet_pixels <= c.wet_material_pixels);
     REQUIRE(c.wet_material_pixels <= c.shaded_pixels);
-    REQUIRE(c.triangles_setup + c.triangles_culled + c.triangles_nonfinite >= c.triangles_in);
+    REQUIRE(c.triangles_setup + c.triangles_culled + c.triangles_nonfinite + c.triangles_out_of_range >= c.triangles_in);
 }
 
 // Pixels that differ from the background (the flat ambient colour).
@@ -244,12 +244,13 @@ TEST_CASE("hard: triangles thousands of times larger than the screen cover every
             if (half >= 1e3f) CHECK(f.counters.triangles_clipped == 2);
         }
     }
-    // A single triangle reaching 1e30 in one corner only.
+    // A single triangle reaching 1e30 in one corner only: past kMaxClipRatio, refused and counted.
     Builder b;
     b.triangle({-0.1f, -0.1f, -1.0f}, {1e30f, -0.1f, -1.0f}, {-0.1f, 1e30f, -1.0f});
     const wc::Frame f = render(b.scene, 64, 64);
     require_sane(f, b.scene, "one vertex pair at 1e30");
-    CHECK(f.counters.shaded_pixels > 0);
+    CHECK(f.counters.triangles_out_of_range == 1);
+    CHECK(f.counters.shaded_pixels == 0);
 }
 
 TEST_CASE("hard: triangles crossing the near plane or behind the camera and vertices at w = 0", "[hard][render][clip]") {

@@ -58,25 +58,30 @@ wc::Frame render(const wc::Scene& scene, int width, int height) {
 
 }  // namespace
 
-// Input: a quad on z = -1 of half-size 1e30 (two triangles), 64x48. Observed: 1536 of 3072
-// pixels covered: one triangle of the quad is lost. Clipping it against the guard band in float
-// puts the new vertices far off the plane (rounding of in + t (out - in) with |out - in| ~ 5e30;
-// in double the same happens past ~1e17), so setup_triangle's |sx| < 65536 check rejects it.
-// (At 8bf3ab0 this began at half-size 1e10; the clipping rewrite since moved it past 1e12.)
-// Expected: every pixel covered exactly once, or, past a documented coordinate limit, a
-// refusal that is counted (not a silently missing half of the screen).
-TEST_CASE("pending: quads 1e10 to 1e30 times the screen cover every pixel exactly once", "[hard][pending][clip]") {
+// A quad on z = -1 of half-size 1e10 to 1e30 (two triangles), 64x48. Up to kMaxClipRatio
+// (2^42 times w) the guard-band clipping places the clipped vertices exactly and every pixel is
+// covered once; past it, interpolation in double between vertices ~1e20 apart cannot, and the
+// triangles are refused and counted instead of being drawn wrong (half the screen missing, as
+// at 8bf3ab0 for 1e10 and at 6a4583e for 1e20).
+TEST_CASE("hard: quads 1e10 to 1e30 times the screen are covered exactly once or refused and counted", "[hard][clip]") {
     for (float half : {1e10f, 1e12f, 1e20f, 1e30f}) {
         const wc::Scene scene =
             scene_with({{-half, -half, -1}, {half, -half, -1}, {half, half, -1}, {-half, half, -1}}, {0, 1, 2, 0, 2, 3},
                        std::vector<glm::vec3>(4, glm::vec3(0, 0, 1)), std::vector<glm::vec2>(4, glm::vec2(0.5f)));
         const wc::Frame f = render(scene, 64, 48);
         INFO("half-size " << half);
-        CHECK(f.counters.covered_pixels == 64u * 48u);
-        CHECK(f.counters.shaded_pixels == 64u * 48u);
+        if (half <= 1e12f) {
+            CHECK(f.counters.triangles_out_of_range == 0);
+            CHECK(f.counters.covered_pixels == 64u * 48u);
+            CHECK(f.counters.shaded_pixels == 64u * 48u);
+        } else {
+            CHECK(f.counters.triangles_out_of_range == 2);
+            CHECK(f.counters.covered_pixels == 0);
+        }
     }
 }
 
+// Fixed in 03d2931 (normal matrix in double, rescaled).
 // Input: a triangle under an instance matrix of uniform scale 1e-20 (its mesh 1e20 times larger,
 // so the world triangle is the same) or 1e20 (mesh 1e-20 times smaller), t = 2. Observed:
 // nothing is drawn (0 of 1920 pixels, triangles_nonfinite = 1): the normal matrix is
@@ -85,7 +90,7 @@ TEST_CASE("pending: quads 1e10 to 1e30 times the screen cover every pixel exactl
 // d572b3e it was drawn with the n = v fallback). Scales up to 1e+-12 are fine
 // (test_hard_render.cpp). Expected: any finite invertible world matrix shades like scale 1,
 // e.g. with the cofactor matrix (no division by the determinant) or a matrix normalized first.
-TEST_CASE("pending: instance scales of 1e-20 and 1e20 shade like scale 1", "[hard][pending][normals]") {
+TEST_CASE("hard: instance scales of 1e-20 and 1e20 shade like scale 1", "[hard][normals]") {
     const auto frame_at_scale = [](float s) {
         const float inv = 1.0f / s;
         wc::Scene scene = scene_with({{-2 * inv, -2 * inv, -inv}, {2 * inv, -2 * inv, -inv}, {0, 2 * inv, -inv}}, {0, 1, 2},
