@@ -408,7 +408,7 @@ void Renderer::Impl::tile_stage(int tile, Frame& frame) {
     region.width = std::min(kTileSize, settings.width - region.x0);
     region.height = std::min(kTileSize, settings.height - region.y0);
     const uint32_t begin = tile_offsets[tile], count = tile_offsets[tile + 1] - begin;
-    const BinnedTriangle* const* bin = &tile_triangles[begin];
+    const BinnedTriangle* const* bin = tile_triangles.data() + begin;  // data(): the list may be empty
 
     // Visibility: depth (far plane) and triangle ids, then every binned triangle.
     auto start = Clock::now();
