@@ -29,6 +29,7 @@ const char* shading_mode_name(ShadingMode mode) {
     switch (mode) {
         case ShadingMode::Analytic: return "analytic";
         case ShadingMode::WetMask: return "wetmask";
+        case ShadingMode::Probe: return "probe";
     }
     return "?";
 }
@@ -56,7 +57,7 @@ bool parse_kernel_path(const std::string& text, KernelPath& path) {
 }
 
 bool parse_shading_mode(const std::string& text, ShadingMode& mode) {
-    const ShadingMode all[] = {ShadingMode::Analytic, ShadingMode::WetMask};
+    const ShadingMode all[] = {ShadingMode::Analytic, ShadingMode::WetMask, ShadingMode::Probe};
     return parse_named(text, all, shading_mode_name, mode);
 }
 
@@ -175,6 +176,8 @@ struct Renderer::Impl {
     std::unique_ptr<tbb::global_control> allow_threads;
     std::unique_ptr<tbb::task_arena> arena;
     int arena_threads = -1;
+    std::vector<ProbeView> probes;
+    std::vector<int> instance_probe;  // per instance, or empty
 
     // Per-frame constants.
     RenderSettings settings;
@@ -211,6 +214,16 @@ struct Renderer::Impl {
 
 Renderer::Renderer(const Scene& scene) : impl_(std::make_unique<Impl>(scene)) {}
 Renderer::~Renderer() = default;
+
+void Renderer::set_probes(std::vector<ProbeView> probes, std::vector<int> instance_probe) {
+    if (instance_probe.size() != impl_->scene.instances.size())
+        fail("set_probes: " + std::to_string(instance_probe.size()) + " instance entries for " +
+             std::to_string(impl_->scene.instances.size()) + " instances");
+    for (int p : instance_probe)
+        if (p < -1 || p >= int(probes.size())) fail("set_probes: probe index " + std::to_string(p) + " out of range");
+    impl_->probes = std::move(probes);
+    impl_->instance_probe = std::move(instance_probe);
+}
 
 void Renderer::Impl::prepare_frame() {
     float aspect = float(settings.width) / float(settings.height);

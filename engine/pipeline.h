@@ -3,6 +3,7 @@
 #pragma once
 
 #include "engine/scene.h"
+#include "material/probe.h"
 
 #include <cstdint>
 #include <memory>
@@ -14,6 +15,7 @@ namespace wc {
 enum class ShadingMode {
     Analytic,  // spec "analytic": directional lights + ambient on the diffuse term
     WetMask,   // debug view of the mask: red = M > 0, green = M (the peer's "wetmask")
+    Probe,     // spec "probe": analytic direct light + image-based light from reflection probes
 };
 const char* shading_mode_name(ShadingMode mode);
 bool parse_shading_mode(const std::string& text, ShadingMode& mode);
@@ -32,6 +34,11 @@ struct RenderSettings {
     double time = 0.3;  // wet animation time t (spec 2.2)
     ShadingMode mode = ShadingMode::Analytic;
     KernelPath kernels = KernelPath::Simd;
+    // Collect Frame::profile (per-block costs, the shading stage split into texture, mask
+    // noise, threshold noise, BRDF and probe). Times the mask kernels apart from the BRDF, so
+    // a profiled frame runs unfused kernels: slightly slower, same image.
+    bool profile = false;
+    EnvBrdfMode env_brdf = EnvBrdfMode::SplitSum;  // probe mode's environment BRDF
 };
 
 // Deterministic work counters of one frame (identical for any thread count).
@@ -50,6 +57,10 @@ struct FrameCounters {
     uint64_t helper_pixels = 0;       // 2x2 quad lanes interpolated for derivatives only
     uint64_t wet_material_pixels = 0; // shaded pixels of wet materials
     uint64_t wet_pixels = 0;          // of those, pixels with M > 0
+    uint64_t probe_pixels = 0;        // shaded pixels that sampled a probe (probe mode)
+    uint64_t noise_evaluations = 0;   // 3D Perlin evaluations: (O + 2) per wet-material pixel
+    uint64_t texel_fetches = 0;       // texels read: 4 per bilinear sample, 8 per trilinear
+    uint64_t framebuffer_bytes = 0;   // bytes written to the linear float RGB framebuffer
 };
 
 // Wall time of each stage of one frame, in milliseconds. The front-end stages are timed as a
@@ -60,6 +71,24 @@ struct FrameTimings {
     double raster_thread_ms = 0, gather_thread_ms = 0, shade_thread_ms = 0, write_thread_ms = 0;
 };
 
+// Per-frame cost profile (RenderSettings::profile). Blocks are the rasterizer's 8x8 blocks in
+// image space, row-major, blocks_x = ceil(width / 8). A block's time is a model built from
+// batch timers, never from a timer per pixel: each shading batch's time (texture, mask, BRDF,
+// probe, write) is split evenly over its pixels; each tile's raster time over its blocks in
+// proportion to the triangles whose bounds overlap each block.
+struct BlockCost {
+    float time_ns = 0.0f;
+    uint32_t triangles = 0;  // binned triangles whose bounds overlap the block
+    uint32_t covered = 0, shaded = 0, helper = 0, wet = 0;
+};
+struct FrameProfile {
+    int blocks_x = 0, blocks_y = 0;
+    std::vector<BlockCost> blocks;
+    // Thread-milliseconds of the shading stage's parts (their sum is FrameTimings'
+    // shade_thread_ms).
+    double texture_ms = 0, mask_noise_ms = 0, threshold_noise_ms = 0, brdf_ms = 0, probe_ms = 0;
+};
+
 // A rendered frame: linear radiance (before exposure), RGB interleaved, rows top to bottom.
 struct Frame {
     int width = 0, height = 0;
@@ -67,6 +96,7 @@ struct Frame {
     std::vector<float> rgb;
     FrameCounters counters;
     FrameTimings timings;
+    FrameProfile profile;  // filled when RenderSettings::profile
 };
 
 // Draws one scene repeatedly; keeps its buffers between frames (no per-frame allocation once
@@ -79,6 +109,11 @@ public:
     Renderer& operator=(const Renderer&) = delete;
 
     void render(const RenderSettings& settings, Frame& frame);
+
+    // Probe mode: the probes wet instances sample (kept by pointer: they must outlive the
+    // renderer's use) and, per Scene::instances entry, its probe's index or -1 (no probe: the
+    // analytic ambient stays). Without this call probe mode renders like analytic.
+    void set_probes(std::vector<ProbeView> probes, std::vector<int> instance_probe);
 
 private:
     struct Impl;

@@ -63,6 +63,14 @@ struct DirectionalLight {
     glm::vec3 irradiance{1.0f};            // colour x intensity (lux treated as irradiance E)
 };
 
+// A glTF node with extras.reflection_probe = {"extent": [x, y, z]}: a probe captured at the
+// node's world position, its parallax box the axis-aligned box of that full size centred there.
+struct ProbeNode {
+    std::string name;
+    glm::vec3 position{0.0f};
+    glm::vec3 extent{0.0f};
+};
+
 struct Bounds {
     glm::vec3 min{1e30f}, max{-1e30f};
     bool empty() const { return min.x > max.x; }
@@ -79,6 +87,7 @@ struct Scene {
     glm::vec3 ambient_radiance{0.0f};  // scene extras.ambient_radiance
     float exposure = 1.0f;             // scene extras.exposure
     std::optional<double> time;        // extras.wet_cloth.time of the first wet material
+    std::vector<ProbeNode> probes;     // reflection probe nodes (engine/probe.h places defaults)
 
     Bounds world_bounds() const;
 };

@@ -64,6 +64,15 @@ inline glm::vec3 analytic_radiance(const AnalyticLighting& lighting, glm::vec3 n
     return {sum.x + la.x * color.x, sum.y + la.y * color.y, sum.z + la.z * color.z};
 }
 
+inline void write_surface(const ShadeOutputs& out, size_t k, glm::vec3 color, float roughness, float specular) {
+    if (!out.cr) return;
+    out.cr[k] = color.x;
+    out.cg[k] = color.y;
+    out.cb[k] = color.z;
+    out.roughness[k] = roughness;
+    out.specular[k] = specular;
+}
+
 }  // namespace
 
 // Spec 2.1-2.3, analytic lighting: D(uv), w_P(t), M, then C, R, S and
@@ -72,11 +81,16 @@ void shade_wet_batch(const WetParams& params, const WetFrame& frame,
                      const AnalyticLighting& lighting, const ShadeInputs& in,
                      const ShadeOutputs& out) {
     for (size_t k = 0; k < in.count; ++k) {
-        const float D = mask_D(params, glm::vec2(in.u[k], in.v[k]));
-        const glm::vec3 p(in.px[k], in.py[k], in.pz[k]);
-        const float w =
-            mask_threshold(frame.time, moving_term(params, frame, p), static_term(params, p));
-        const float M = mask_M(D, w);
+        float M;
+        if (in.mask) {
+            M = in.mask[k];
+        } else {
+            const float D = mask_D(params, glm::vec2(in.u[k], in.v[k]));
+            const glm::vec3 p(in.px[k], in.py[k], in.pz[k]);
+            const float w =
+                mask_threshold(frame.time, moving_term(params, frame, p), static_term(params, p));
+            M = mask_M(D, w);
+        }
         const SurfaceMix mix = wet_surface_mix(params, M, glm::vec3(in.br[k], in.bg[k], in.bb[k]));
         glm::vec3 n, v;
         unit_normal_and_view(in, k, n, v);
@@ -86,6 +100,7 @@ void shade_wet_batch(const WetParams& params, const WetFrame& frame,
         out.g[k] = lo.y;
         out.b[k] = lo.z;
         if (out.mask) out.mask[k] = M;
+        write_surface(out, k, mix.color, mix.roughness, mix.specular);
     }
 }
 
@@ -102,6 +117,7 @@ void shade_dry_batch(const DryParams& params, const AnalyticLighting& lighting,
         out.g[k] = lo.y;
         out.b[k] = lo.z;
         if (out.mask) out.mask[k] = 0.0f;
+        write_surface(out, k, glm::vec3(in.br[k], in.bg[k], in.bb[k]), params.roughness, params.specular);
     }
 }
 

@@ -30,12 +30,19 @@ struct ShadeInputs {
     const float *nx = nullptr, *ny = nullptr, *nz = nullptr; // world-space normal
     const float *vx = nullptr, *vy = nullptr, *vz = nullptr; // world-space vector to the viewer
     const float *br = nullptr, *bg = nullptr, *bb = nullptr; // base colour B, linear
+    // Optional: M per point, already computed (the profiler times the mask kernels apart);
+    // the wet kernels then skip D and w_P(t). Null: computed here.
+    const float* mask = nullptr;
 };
 
 // Outputs: linear outgoing radiance L_o (before exposure); mask may be null (M per point).
 struct ShadeOutputs {
     float *r = nullptr, *g = nullptr, *b = nullptr;
     float* mask = nullptr;
+    // Optional: the surface per point (C, perceptual R, S), for a lighting pass that follows
+    // (probe mode). Either all five are set or none.
+    float *cr = nullptr, *cg = nullptr, *cb = nullptr;
+    float *roughness = nullptr, *specular = nullptr;
 };
 
 // Material of a point that is not wet: the same BRDF with its glTF roughness and S = 0.5.

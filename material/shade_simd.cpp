@@ -136,8 +136,10 @@ HWY_INLINE V3 Radiance(DF df, const AnalyticLighting& lighting, const V3& n, con
         const V3 h_unit = Scale(h_raw, hn::Div(one, hn::Sqrt(h_length2)));
         const V3 h = Select(hn::Gt(h_length2, hn::Set(df, 1.0e-12f)), h_unit, n);
         const VF n_dot_l = hn::Max(Dot3(n, l), zero);
-        const VF n_dot_h = hn::Max(Dot3(n, h), zero);
-        const VF v_dot_h = hn::Max(Dot3(v, h), zero);
+        // brdf.cpp's std::fmin(std::fmax(x, 0), 1): rounding can put a dot of unit vectors
+        // just above 1, and (1 - v.h)^5 or D_GGX must not see it.
+        const VF n_dot_h = hn::Min(hn::Max(Dot3(n, h), zero), one);
+        const VF v_dot_h = hn::Min(hn::Max(Dot3(v, h), zero), one);
         // d_ggx = a^2 / (pi d d), d = (n.h)^2 (a^2 - 1) + 1.
         const VF d = hn::Add(hn::Mul(hn::Mul(n_dot_h, n_dot_h), a2m1), one);
         const VF d_ggx = hn::Div(a2, hn::Mul(hn::Mul(pi, d), d));
@@ -174,7 +176,7 @@ struct Streams {
 // One vector of points starting at k: unit n and v (shade.cpp's unit_normal_and_view), the
 // surface, the radiance.
 HWY_INLINE V3 ShadeVector(DF df, const ShadeJob& job, const AnalyticLighting& lighting,
-                          const Streams& s, const float* M, size_t k) {
+                          const Streams& s, const float* M, size_t k, Surface& surface) {
     MF has_n, has_v;
     const V3 n_unit = Normalize(df, {hn::LoadU(df, s.nx + k), hn::LoadU(df, s.ny + k), hn::LoadU(df, s.nz + k)}, has_n);
     const V3 v_unit = Normalize(df, {hn::LoadU(df, s.vx + k), hn::LoadU(df, s.vy + k), hn::LoadU(df, s.vz + k)}, has_v);
@@ -183,7 +185,6 @@ HWY_INLINE V3 ShadeVector(DF df, const ShadeJob& job, const AnalyticLighting& li
     const V3 n = Select(has_n, n_unit, Select(has_v, v_unit, up));
     const V3 v = Select(has_v, v_unit, Select(has_n, n_unit, up));
     const V3 base = {hn::LoadU(df, s.br + k), hn::LoadU(df, s.bg + k), hn::LoadU(df, s.bb + k)};
-    Surface surface;
     float k_d, k_s;
     if (job.wet) {
         const WetParams& p = *job.wet;
@@ -223,7 +224,9 @@ void ShadeBatch(const ShadeJob& job, const AnalyticLighting& lighting, const Sha
     HWY_ALIGN float M[kBlock];
     for (size_t base = 0; base < in.count; base += kBlock) {
         const size_t m = std::min(kBlock, in.count - base);
-        if (job.wet) {
+        if (job.wet && in.mask) {
+            std::memcpy(M, in.mask + base, m * sizeof(float));
+        } else if (job.wet) {
             mask_M_batch(*job.wet, *job.frame, in.u + base, in.v + base, in.px + base,
                          in.py + base, in.pz + base, M, m);
         } else {
@@ -233,10 +236,18 @@ void ShadeBatch(const ShadeJob& job, const AnalyticLighting& lighting, const Sha
                            in.vz + base, in.br + base, in.bg + base, in.bb + base};
         size_t k = 0;
         for (; k + N <= m; k += N) {
-            const V3 lo = ShadeVector(df, job, lighting, s, M, k);
+            Surface surface;
+            const V3 lo = ShadeVector(df, job, lighting, s, M, k, surface);
             hn::StoreU(lo.x, df, out.r + base + k);
             hn::StoreU(lo.y, df, out.g + base + k);
             hn::StoreU(lo.z, df, out.b + base + k);
+            if (out.cr) {
+                hn::StoreU(surface.color.x, df, out.cr + base + k);
+                hn::StoreU(surface.color.y, df, out.cg + base + k);
+                hn::StoreU(surface.color.z, df, out.cb + base + k);
+                hn::StoreU(surface.roughness, df, out.roughness + base + k);
+                hn::StoreU(surface.specular, df, out.specular + base + k);
+            }
         }
         if (k < m) {
             // The last partial vector from zero-padded copies (zeros take the fallbacks,
@@ -248,15 +259,16 @@ void ShadeBatch(const ShadeJob& job, const AnalyticLighting& lighting, const Sha
             const Streams ps = {pad[0], pad[1], pad[2], pad[3], pad[4], pad[5], pad[6], pad[7], pad[8]};
             HWY_ALIGN float pm[kMaxLanes] = {};
             std::memcpy(pm, M + k, rest * sizeof(float));
-            const V3 lo = ShadeVector(df, job, lighting, ps, pm, 0);
-            HWY_ALIGN float r[kMaxLanes], g[kMaxLanes],
-                b[kMaxLanes];
-            hn::Store(lo.x, df, r);
-            hn::Store(lo.y, df, g);
-            hn::Store(lo.z, df, b);
-            std::memcpy(out.r + base + k, r, rest * sizeof(float));
-            std::memcpy(out.g + base + k, g, rest * sizeof(float));
-            std::memcpy(out.b + base + k, b, rest * sizeof(float));
+            Surface surface;
+            const V3 lo = ShadeVector(df, job, lighting, ps, pm, 0, surface);
+            HWY_ALIGN float lanes[8][kMaxLanes];
+            const VF results[8] = {lo.x, lo.y, lo.z, surface.color.x, surface.color.y, surface.color.z,
+                                   surface.roughness, surface.specular};
+            float* const dst[8] = {out.r, out.g, out.b, out.cr, out.cg, out.cb, out.roughness, out.specular};
+            for (int c = 0; c < (out.cr ? 8 : 3); ++c) {
+                hn::Store(results[c], df, lanes[c]);
+                std::memcpy(dst[c] + base + k, lanes[c], rest * sizeof(float));
+            }
         }
         if (out.mask) std::memcpy(out.mask + base, M, m * sizeof(float));
     }
