@@ -225,18 +225,19 @@ void Renderer::set_probes(std::vector<ProbeView> probes, std::vector<int> instan
     impl_->instance_probe = std::move(instance_probe);
 }
 
-void Renderer::Impl::prepare_frame() {
-    float aspect = float(settings.width) / float(settings.height);
+FrameSetup make_frame_setup(const Scene& scene, int width, int height) {
+    FrameSetup f;
+    float aspect = float(width) / float(height);
     Camera camera = scene.camera.present ? scene.camera : frame_scene_bounds(scene, aspect);
-    glm::mat4 view = glm::inverse(camera.world);
+    f.camera_world = camera.world;
+    f.view = glm::inverse(camera.world);
     // The image's own aspect, as the peer does (a glTF aspectRatio that differs would stretch).
-    glm::mat4 proj = camera.zfar > camera.znear
-                         ? glm::perspective(camera.yfov, aspect, camera.znear, camera.zfar)
-                         : glm::infinitePerspective(camera.yfov, aspect, camera.znear);
-    view_proj = proj * view;
-    camera_position = glm::vec3(camera.world[3]);
+    f.proj = camera.zfar > camera.znear ? glm::perspective(camera.yfov, aspect, camera.znear, camera.zfar)
+                                        : glm::infinitePerspective(camera.yfov, aspect, camera.znear);
+    f.view_proj = f.proj * f.view;
+    f.camera_position = glm::vec3(camera.world[3]);
 
-    lighting = AnalyticLighting{};
+    AnalyticLighting& lighting = f.lighting;
     lighting.ambient_radiance = scene.ambient_radiance;
     for (const DirectionalLight& light : scene.lights) {
         if (lighting.light_count == kMaxDirectionalLights) break;
@@ -254,6 +255,14 @@ void Renderer::Impl::prepare_frame() {
         lighting.irradiance[0] = glm::vec3(3.0f, 2.91f, 2.76f);
         if (scene.ambient_radiance == glm::vec3(0.0f)) lighting.ambient_radiance = glm::vec3(0.18f, 0.2f, 0.24f);
     }
+    return f;
+}
+
+void Renderer::Impl::prepare_frame() {
+    const FrameSetup setup = make_frame_setup(scene, settings.width, settings.height);
+    view_proj = setup.view_proj;
+    camera_position = setup.camera_position;
+    lighting = setup.lighting;
 
     wet_frames.assign(scene.materials.size(), WetFrame{});
     for (size_t m = 0; m < scene.materials.size(); ++m)

@@ -4,6 +4,7 @@
 
 #include "engine/scene.h"
 #include "material/probe.h"
+#include "material/shade.h"
 
 #include <cstdint>
 #include <memory>
@@ -119,6 +120,17 @@ private:
     struct Impl;
     std::unique_ptr<Impl> impl_;
 };
+
+// What a frame's camera and lights are, exactly as the renderer sets them up (camera framed
+// to the scene bounds when the file has none, the image's aspect, a default sun and ambient
+// when the file has no light). The reference renderer and the probe planner use the same.
+struct FrameSetup {
+    glm::mat4 view{1.0f}, proj{1.0f}, view_proj{1.0f};
+    glm::mat4 camera_world{1.0f};
+    glm::vec3 camera_position{0.0f};
+    AnalyticLighting lighting;  // ambient_radiance is also the background colour
+};
+FrameSetup make_frame_setup(const Scene& scene, int width, int height);
 
 // Validates settings (sizes 1..kMaxImageSide, finite time >= 0, threads >= 0); throws wc::Error.
 void validate_settings(const RenderSettings& settings);
