@@ -14,10 +14,7 @@
 #include "material/brdf.h"
 #include "material/noise_simd.h"
 #include "material/probe.h"
-#if __has_include("material/probe_simd.h")
 #include "material/probe_simd.h"
-#define WETCLOTH_TEST_PROBE_SIMD 1
-#endif
 
 namespace {
 
@@ -551,7 +548,6 @@ TEST_CASE("probe lighting stays finite for degenerate inputs and empty probes", 
     CHECK(one(zero) == one(vdir));
 }
 
-#ifdef WETCLOTH_TEST_PROBE_SIMD
 TEST_CASE("probe lighting SIMD matches the scalar reference on every target", "[probe]") {
     const ProbeBatch batch(1100, 9);
     const wc::CubeLevel sky = level_from(32, [](glm::vec3 d) {
@@ -603,4 +599,3 @@ TEST_CASE("probe lighting timing scalar vs SIMD", "[.probe_bench]") {
         std::printf("probe_lighting_batch_simd %s: %.1f ns/point\n", t.name, simd);
     }
 }
-#endif

@@ -1,0 +1,441 @@
+// SIMD probe pass (probe_simd.h): spec "probe" lighting per target (Highway foreach_target).
+// Every float operation is probe.cpp's, in its order and grouping (dot products as
+// (a.x b.x + a.y b.y) + a.z b.z, divisions and square roots correctly rounded, no
+// contraction), and each of its clamps (written there as x > y ? x : y) is the same select
+// here, so the lanes reproduce the scalar bits.
+#ifndef HWY_WANT_AVX3_DL
+#define HWY_WANT_AVX3_DL 1  // as in noise_simd.cpp and shade_simd.cpp: the same target list
+#endif
+
+#include "material/probe_simd.h"
+
+#include <algorithm>
+#include <cfloat>
+#include <cmath>
+#include <cstring>
+
+#include "material/brdf.h"
+
+#ifndef WETCLOTH_PROBE_SIMD_JOB_
+#define WETCLOTH_PROBE_SIMD_JOB_
+namespace wc {
+namespace probe_detail {
+extern const float kShIrradiance[5];  // probe.cpp: A_l times the basis constants
+}  // namespace probe_detail
+namespace probe_simd_detail {
+// The levels of the prefiltered chain, flattened for per-lane fetches: level i's size and its
+// faces' texels (null where the level is not usable, as probe.cpp's level_usable: it samples
+// black). Outside the per-target namespaces so every target takes this one type.
+constexpr int kMaxChainLevels = 32;
+struct Chain {
+    int levels = 0;
+    float size[kMaxChainLevels] = {};
+    int last[kMaxChainLevels] = {};
+    const float* face[kMaxChainLevels][kCubeFaces] = {};
+};
+}  // namespace probe_simd_detail
+}  // namespace wc
+#endif
+
+#undef HWY_TARGET_INCLUDE
+#define HWY_TARGET_INCLUDE "material/probe_simd.cpp"
+#include <hwy/foreach_target.h>  // IWYU pragma: keep
+#include <hwy/highway.h>
+
+HWY_BEFORE_NAMESPACE();
+namespace wc {
+namespace HWY_NAMESPACE {
+namespace hn = hwy::HWY_NAMESPACE;
+
+using probe_simd_detail::Chain;
+
+#if HWY_TARGET == HWY_SCALAR
+
+// One lane: the scalar reference is the kernel.
+void ProbeBatch(const ProbeView& probe, const Chain& chain, const ProbeInputs& in, float* r, float* g, float* b) {
+    probe_lighting_batch(probe, in, r, g, b);
+}
+
+#else
+
+using DF = hn::ScalableTag<float>;
+using DI = hn::RebindToSigned<DF>;
+using VF = hn::Vec<DF>;
+using VI = hn::Vec<DI>;
+using MF = hn::Mask<DF>;
+
+// Lanes of the widest vector any target has (SVE's 2048 bits).
+constexpr size_t kMaxLanes = 64;
+
+struct V3 {
+    VF x, y, z;
+};
+
+HWY_INLINE VF Dot3(const V3& a, const V3& b) {
+    return hn::Add(hn::Add(hn::Mul(a.x, b.x), hn::Mul(a.y, b.y)), hn::Mul(a.z, b.z));
+}
+HWY_INLINE V3 Scale(const V3& a, VF s) { return {hn::Mul(a.x, s), hn::Mul(a.y, s), hn::Mul(a.z, s)}; }
+HWY_INLINE V3 Select(MF m, const V3& a, const V3& b) {
+    return {hn::IfThenElse(m, a.x, b.x), hn::IfThenElse(m, a.y, b.y), hn::IfThenElse(m, a.z, b.z)};
+}
+// probe.cpp's x > lo ? (x < hi ? x : hi) : lo (NaN gives lo).
+HWY_INLINE VF Clamp(VF x, VF lo, VF hi) {
+    return hn::IfThenElse(hn::Gt(x, lo), hn::IfThenElse(hn::Lt(x, hi), x, hi), lo);
+}
+
+// probe.cpp's (shade.cpp's) normalize_into, both paths in lanes (shade_simd.cpp's Normalize).
+HWY_INLINE V3 Normalize(DF df, const V3& p, MF& ok) {
+    const VF one = hn::Set(df, 1.0f), max_float = hn::Set(df, FLT_MAX);
+    const VF length2 = Dot3(p, p);
+    const MF direct = hn::And(hn::Gt(length2, hn::Set(df, 1.0e-30f)), hn::Le(length2, max_float));
+    if (HWY_LIKELY(hn::AllTrue(df, direct))) {
+        ok = direct;
+        return Scale(p, hn::Div(one, hn::Sqrt(length2)));
+    }
+    const VF largest = hn::Max(hn::Abs(p.x), hn::Max(hn::Abs(p.y), hn::Abs(p.z)));
+    const V3 scaled = {hn::Div(p.x, largest), hn::Div(p.y, largest), hn::Div(p.z, largest)};
+    const VF scaled_length2 = Dot3(scaled, scaled);
+    const MF rescaled = hn::And(hn::And(hn::Gt(largest, hn::Zero(df)), hn::Le(largest, max_float)),
+                                hn::And(hn::Ge(scaled_length2, one), hn::Le(scaled_length2, hn::Set(df, 3.0f))));
+    ok = hn::Or(direct, rescaled);
+    const V3 q = Select(direct, p, scaled);
+    const VF q_length2 = hn::IfThenElse(direct, length2, scaled_length2);
+    return Scale(q, hn::Div(one, hn::Sqrt(q_length2)));
+}
+
+// probe.cpp's clamp_st: in [0, 1] as it is, else 1 above, 0 below, 0.5 for NaN.
+HWY_INLINE VF ClampSt(DF df, VF s) {
+    const VF zero = hn::Zero(df), one = hn::Set(df, 1.0f);
+    const MF in_range = hn::And(hn::Ge(s, zero), hn::Le(s, one));
+    const VF out = hn::IfThenElse(hn::Gt(s, one), one, hn::IfThenElse(hn::Lt(s, zero), zero, hn::Set(df, 0.5f)));
+    return hn::IfThenElse(in_range, s, out);
+}
+
+// probe.cpp's cube_face_st (OpenGL's table): face (as int lanes), s, t.
+HWY_INLINE void FaceSt(DF df, const V3& d, VI& face, VF& s, VF& t) {
+    const DI di;
+    const VF zero = hn::Zero(df), one = hn::Set(df, 1.0f), half = hn::Set(df, 0.5f);
+    const VF ax = hn::Abs(d.x), ay = hn::Abs(d.y), az = hn::Abs(d.z);
+    const MF sel_x = hn::And(hn::Ge(ax, ay), hn::Ge(ax, az));
+    const MF sel_y = hn::AndNot(sel_x, hn::Ge(ay, az));
+    const MF pos_x = hn::Ge(d.x, zero), pos_y = hn::Ge(d.y, zero), pos_z = hn::Ge(d.z, zero);
+    const VF face_x = hn::IfThenElse(pos_x, zero, one);
+    const VF face_y = hn::IfThenElse(pos_y, hn::Set(df, 2.0f), hn::Set(df, 3.0f));
+    const VF face_z = hn::IfThenElse(pos_z, hn::Set(df, 4.0f), hn::Set(df, 5.0f));
+    face = hn::ConvertTo(di, hn::IfThenElse(sel_x, face_x, hn::IfThenElse(sel_y, face_y, face_z)));
+    const VF ma = hn::IfThenElse(sel_x, ax, hn::IfThenElse(sel_y, ay, az));
+    const VF sc = hn::IfThenElse(sel_x, hn::IfThenElse(pos_x, hn::Neg(d.z), d.z),
+                                 hn::IfThenElse(sel_y, d.x, hn::IfThenElse(pos_z, d.x, hn::Neg(d.x))));
+    const VF tc = hn::IfThenElse(sel_x, hn::Neg(d.y),
+                                 hn::IfThenElse(sel_y, hn::IfThenElse(pos_y, d.z, hn::Neg(d.z)), hn::Neg(d.y)));
+    s = ClampSt(df, hn::Mul(hn::Add(hn::Div(sc, ma), one), half));
+    t = ClampSt(df, hn::Mul(hn::Add(hn::Div(tc, ma), one), half));
+}
+
+// probe.cpp's bilinear on each lane's own level: coordinates in lanes, the 4 x 3 texel
+// values by per-lane loads (zeros where the level is not usable), the blend in lanes.
+HWY_INLINE V3 Bilinear(DF df, const Chain& chain, VI level, VI face, VF s, VF t) {
+    const DI di;
+    const size_t N = hn::Lanes(df);
+    HWY_ALIGN int32_t lev[kMaxLanes];
+    hn::Store(level, di, lev);
+    HWY_ALIGN float sizes[kMaxLanes];
+    HWY_ALIGN int32_t lasts[kMaxLanes];
+    for (size_t j = 0; j < N; ++j) sizes[j] = chain.size[lev[j]], lasts[j] = chain.last[lev[j]];
+    const VF fsize = hn::Load(df, sizes);
+    const VI last = hn::Load(di, lasts);
+    const VF half = hn::Set(df, 0.5f), one = hn::Set(df, 1.0f);
+    const VF u = hn::Sub(hn::Mul(s, fsize), half), v = hn::Sub(hn::Mul(t, fsize), half);
+    const VF u0 = hn::Floor(u), v0 = hn::Floor(v);
+    const VF fx = hn::Sub(u, u0), fy = hn::Sub(v, v0);
+    const VI x0i = hn::ConvertTo(di, u0), y0i = hn::ConvertTo(di, v0);
+    const VI ione = hn::Set(di, 1), izero = hn::Zero(di), three = hn::Set(di, 3);
+    const VI x0 = hn::Max(x0i, izero), y0 = hn::Max(y0i, izero);
+    const VI x1 = hn::Min(hn::Add(x0i, ione), last), y1 = hn::Min(hn::Add(y0i, ione), last);
+    const VI isize = hn::ConvertTo(di, fsize);
+    const VI row0 = hn::Mul(y0, isize), row1 = hn::Mul(y1, isize);
+    HWY_ALIGN int32_t idx[4][kMaxLanes], faces[kMaxLanes];
+    hn::Store(hn::Mul(hn::Add(row0, x0), three), di, idx[0]);
+    hn::Store(hn::Mul(hn::Add(row0, x1), three), di, idx[1]);
+    hn::Store(hn::Mul(hn::Add(row1, x0), three), di, idx[2]);
+    hn::Store(hn::Mul(hn::Add(row1, x1), three), di, idx[3]);
+    hn::Store(face, di, faces);
+    HWY_ALIGN float tex[4][3][kMaxLanes];
+    for (size_t j = 0; j < N; ++j) {
+        const float* f = chain.face[lev[j]][faces[j]];
+        for (int c = 0; c < 4; ++c) {
+            const float* p = f ? f + idx[c][j] : nullptr;
+            tex[c][0][j] = p ? p[0] : 0.0f;
+            tex[c][1][j] = p ? p[1] : 0.0f;
+            tex[c][2][j] = p ? p[2] : 0.0f;
+        }
+    }
+    const VF gx = hn::Sub(one, fx), gy = hn::Sub(one, fy);
+    VF out[3];
+    for (int c = 0; c < 3; ++c) {
+        const VF top = hn::Add(hn::Mul(hn::Load(df, tex[0][c]), gx), hn::Mul(hn::Load(df, tex[1][c]), fx));
+        const VF bottom = hn::Add(hn::Mul(hn::Load(df, tex[2][c]), gx), hn::Mul(hn::Load(df, tex[3][c]), fx));
+        out[c] = hn::Add(hn::Mul(top, gy), hn::Mul(bottom, fy));
+    }
+    return {out[0], out[1], out[2]};
+}
+
+// probe.cpp's sample_cube_lod: c0 where the fraction is 0, else c0 (1 - f) + c1 f.
+HWY_INLINE V3 SampleLod(DF df, const Chain& chain, const V3& dir, VF lod) {
+    const DI di;
+    VI face;
+    VF s, t;
+    FaceSt(df, dir, face, s, t);
+    const VF l = Clamp(lod, hn::Zero(df), hn::Set(df, float(chain.levels - 1)));
+    const VF l0 = hn::Floor(l);
+    const VF f = hn::Sub(l, l0);
+    const VI i0 = hn::ConvertTo(di, l0);
+    const VI i1 = hn::Min(hn::Add(i0, hn::Set(di, 1)), hn::Set(di, chain.levels - 1));
+    const V3 c0 = Bilinear(df, chain, i0, face, s, t);
+    const MF exact = hn::Eq(f, hn::Zero(df));
+    if (hn::AllTrue(df, exact)) return c0;
+    const V3 c1 = Bilinear(df, chain, i1, face, s, t);
+    const VF g = hn::Sub(hn::Set(df, 1.0f), f);
+    const V3 blend = {hn::Add(hn::Mul(c0.x, g), hn::Mul(c1.x, f)), hn::Add(hn::Mul(c0.y, g), hn::Mul(c1.y, f)),
+                      hn::Add(hn::Mul(c0.z, g), hn::Mul(c1.z, f))};
+    return Select(exact, c0, blend);
+}
+
+// probe.cpp's box_corrected_direction, for lanes (parallax on and a box with volume).
+HWY_INLINE V3 BoxCorrect(DF df, const ProbeBox& box, const V3& p, const V3& r) {
+    const VF zero = hn::Zero(df), inf = hn::Set(df, HUGE_VALF);
+    const V3 lo = {hn::Set(df, box.box_min.x), hn::Set(df, box.box_min.y), hn::Set(df, box.box_min.z)};
+    const V3 hi = {hn::Set(df, box.box_max.x), hn::Set(df, box.box_max.y), hn::Set(df, box.box_max.z)};
+    const MF inside = hn::And(hn::And(hn::And(hn::Ge(p.x, lo.x), hn::Le(p.x, hi.x)), hn::And(hn::Ge(p.y, lo.y), hn::Le(p.y, hi.y))),
+                              hn::And(hn::Ge(p.z, lo.z), hn::Le(p.z, hi.z)));
+    const auto axis = [&](VF pc, VF rc, VF loc, VF hic) {
+        const MF up = hn::Gt(rc, zero);
+        const VF q = hn::Div(hn::IfThenElse(up, hn::Sub(hic, pc), hn::Sub(loc, pc)), rc);
+        return hn::IfThenElse(hn::Or(up, hn::Lt(rc, zero)), q, inf);
+    };
+    const VF tx = axis(p.x, r.x, lo.x, hi.x), ty = axis(p.y, r.y, lo.y, hi.y), tz = axis(p.z, r.z, lo.z, hi.z);
+    VF t = hn::IfThenElse(hn::Lt(tx, ty), tx, ty);
+    t = hn::IfThenElse(hn::Lt(t, tz), t, tz);
+    const V3 d = {hn::Sub(hn::Add(p.x, hn::Mul(r.x, t)), hn::Set(df, box.position.x)),
+                  hn::Sub(hn::Add(p.y, hn::Mul(r.y, t)), hn::Set(df, box.position.y)),
+                  hn::Sub(hn::Add(p.z, hn::Mul(r.z, t)), hn::Set(df, box.position.z))};
+    const VF length2 = Dot3(d, d);
+    const MF ok = hn::And(hn::Gt(length2, hn::Set(df, 1.0e-30f)), hn::Le(length2, hn::Set(df, FLT_MAX)));
+    const V3 unit = Scale(d, hn::Div(hn::Set(df, 1.0f), hn::Sqrt(length2)));
+    return Select(hn::And(inside, ok), unit, r);
+}
+
+// probe.cpp's env_brdf_split_sum with a usable table: coordinates in lanes, entries by gathers.
+HWY_INLINE void SplitSum(DF df, const EnvBrdfLut& lut, VF n_dot_v, VF roughness, VF& scale, VF& bias) {
+    const DI di;
+    const int size = lut.size;
+    const VF fsize = hn::Set(df, float(size)), last = hn::Set(df, float(size - 1)), half = hn::Set(df, 0.5f);
+    const VF zero = hn::Zero(df), one = hn::Set(df, 1.0f);
+    const VF u = Clamp(hn::Sub(hn::Mul(n_dot_v, fsize), half), zero, last);
+    const VF v = Clamp(hn::Sub(hn::Mul(roughness, fsize), half), zero, last);
+    const VF u0 = hn::Floor(u), v0 = hn::Floor(v);
+    const VF fx = hn::Sub(u, u0), fy = hn::Sub(v, v0);
+    const VI i0 = hn::ConvertTo(di, u0), j0 = hn::ConvertTo(di, v0);
+    const VI ilast = hn::Set(di, size - 1), ione = hn::Set(di, 1), isize = hn::Set(di, size), two = hn::Set(di, 2);
+    const VI i1 = hn::Min(hn::Add(i0, ione), ilast), j1 = hn::Min(hn::Add(j0, ione), ilast);
+    const VI r0 = hn::Mul(j0, isize), r1 = hn::Mul(j1, isize);
+    const float* base = &lut.scale_bias[0].x;
+    const VI k00 = hn::Mul(hn::Add(r0, i0), two), k10 = hn::Mul(hn::Add(r0, i1), two);
+    const VI k01 = hn::Mul(hn::Add(r1, i0), two), k11 = hn::Mul(hn::Add(r1, i1), two);
+    const VF gx = hn::Sub(one, fx), gy = hn::Sub(one, fy);
+    const auto blend = [&](int c) {
+        const VI off = hn::Set(di, c);
+        const VF e00 = hn::GatherIndex(df, base, hn::Add(k00, off)), e10 = hn::GatherIndex(df, base, hn::Add(k10, off));
+        const VF e01 = hn::GatherIndex(df, base, hn::Add(k01, off)), e11 = hn::GatherIndex(df, base, hn::Add(k11, off));
+        return hn::Add(hn::Mul(hn::Add(hn::Mul(e00, gx), hn::Mul(e10, fx)), gy),
+                       hn::Mul(hn::Add(hn::Mul(e01, gx), hn::Mul(e11, fx)), fy));
+    };
+    scale = blend(0);
+    bias = blend(1);
+}
+
+// probe.cpp's env_brdf_analytic (Karis 2014); exp2 per lane through std::exp2.
+HWY_INLINE void Analytic(DF df, VF n_dot_v, VF roughness, VF& scale, VF& bias) {
+    const size_t N = hn::Lanes(df);
+    const VF zero = hn::Zero(df), one = hn::Set(df, 1.0f);
+    const VF nv = Clamp(n_dot_v, zero, one), rr = Clamp(roughness, zero, one);
+    const VF rx = hn::Add(hn::Mul(rr, hn::Set(df, -1.0f)), one);
+    const VF ry = hn::Add(hn::Mul(rr, hn::Set(df, -0.0275f)), hn::Set(df, 0.0425f));
+    const VF rz = hn::Add(hn::Mul(rr, hn::Set(df, -0.572f)), hn::Set(df, 1.04f));
+    const VF rw = hn::Add(hn::Mul(rr, hn::Set(df, 0.022f)), hn::Set(df, -0.04f));
+    HWY_ALIGN float e[kMaxLanes];
+    hn::Store(hn::Mul(hn::Set(df, -9.28f), nv), df, e);
+    for (size_t j = 0; j < N; ++j) e[j] = std::exp2(e[j]);
+    const VF ev = hn::Load(df, e);
+    const VF rx2 = hn::Mul(rx, rx);
+    const VF a004 = hn::Add(hn::Mul(hn::IfThenElse(hn::Lt(rx2, ev), rx2, ev), rx), ry);
+    const VF s = hn::Add(hn::Mul(hn::Set(df, -1.04f), a004), rz);
+    const VF b = hn::Add(hn::Mul(hn::Set(df, 1.04f), a004), rw);
+    scale = hn::IfThenElse(hn::Gt(s, zero), s, zero);
+    bias = hn::IfThenElse(hn::Gt(b, zero), b, zero);
+}
+
+// What the whole batch shares.
+struct Job {
+    const ProbeView* probe;
+    const Chain* chain;
+    const EnvBrdfLut* lut;  // null: the analytic fit
+    bool box;               // parallax on and the box has volume
+    float k_d, k_s;
+};
+
+// The 14 per-point input streams and the 3 accumulators.
+struct Streams {
+    const float* in[14];  // wx wy wz nx ny nz vx vy vz cr cg cb roughness specular
+    const float* acc[3];
+};
+
+// One vector of points at offset k: probe.cpp's probe_lighting_batch loop body.
+HWY_INLINE V3 ProbeVector(DF df, const Job& job, const Streams& s, size_t k) {
+    const auto load = [&](int i) { return hn::LoadU(df, s.in[i] + k); };
+    MF has_n, has_v;
+    const V3 n_unit = Normalize(df, {load(3), load(4), load(5)}, has_n);
+    const V3 v_unit = Normalize(df, {load(6), load(7), load(8)}, has_v);
+    const V3 up = {hn::Zero(df), hn::Zero(df), hn::Set(df, 1.0f)};
+    const V3 n = Select(has_n, n_unit, Select(has_v, v_unit, up));
+    const V3 v = Select(has_v, v_unit, Select(has_n, n_unit, up));
+    const VF n_dot_v_raw = Dot3(n, v);
+    const VF min_nv = hn::Set(df, kMinNdotV);
+    const VF n_dot_v = hn::IfThenElse(hn::Gt(n_dot_v_raw, min_nv), n_dot_v_raw, min_nv);
+    V3 acc = {hn::LoadU(df, s.acc[0] + k), hn::LoadU(df, s.acc[1] + k), hn::LoadU(df, s.acc[2] + k)};
+    const V3 color = {load(9), load(10), load(11)};
+    if (const SH9* sh = job.probe->irradiance) {
+        // probe.cpp's sh9_irradiance: the basis polynomials, then the coefficients in order.
+        const float* kw = probe_detail::kShIrradiance;
+        const VF k1 = hn::Set(df, kw[1]), k2 = hn::Set(df, kw[2]);
+        const VF b[9] = {hn::Set(df, kw[0]),
+                         hn::Mul(k1, n.y),
+                         hn::Mul(k1, n.z),
+                         hn::Mul(k1, n.x),
+                         hn::Mul(k2, hn::Mul(n.x, n.y)),
+                         hn::Mul(k2, hn::Mul(n.y, n.z)),
+                         hn::Mul(hn::Set(df, kw[3]), hn::Sub(hn::Mul(hn::Set(df, 3.0f), hn::Mul(n.z, n.z)), hn::Set(df, 1.0f))),
+                         hn::Mul(k2, hn::Mul(n.x, n.z)),
+                         hn::Mul(hn::Set(df, kw[4]), hn::Sub(hn::Mul(n.x, n.x), hn::Mul(n.y, n.y)))};
+        const VF kd = hn::Set(df, job.k_d), pi = hn::Set(df, kPi);
+        const auto channel = [&](int c, VF a, VF col) {
+            VF e = hn::Mul(hn::Set(df, sh->c[0][c]), b[0]);
+            for (int i = 1; i < 9; ++i) e = hn::Add(e, hn::Mul(hn::Set(df, sh->c[size_t(i)][c]), b[i]));
+            e = hn::IfThenElse(hn::Gt(e, hn::Zero(df)), e, hn::Zero(df));
+            return hn::Add(a, hn::Div(hn::Mul(hn::Mul(kd, col), e), pi));
+        };
+        acc = {channel(0, acc.x, color.x), channel(1, acc.y, color.y), channel(2, acc.z, color.z)};
+    }
+    if (job.chain->levels > 0) {
+        const VF two_nv = hn::Mul(hn::Set(df, 2.0f), n_dot_v_raw);
+        const V3 refl = {hn::Sub(hn::Mul(two_nv, n.x), v.x), hn::Sub(hn::Mul(two_nv, n.y), v.y),
+                         hn::Sub(hn::Mul(two_nv, n.z), v.z)};
+        const V3 dir = job.box ? BoxCorrect(df, job.probe->box, {load(0), load(1), load(2)}, refl) : refl;
+        const VF roughness = Clamp(load(12), hn::Zero(df), hn::Set(df, 1.0f));
+        // lod_for_roughness: its clamp again (a no-op here), then R (levels - 1).
+        const VF lod = job.chain->levels > 1 ? hn::Mul(roughness, hn::Set(df, float(job.chain->levels - 1))) : hn::Zero(df);
+        const V3 l = SampleLod(df, *job.chain, dir, lod);
+        VF scale, bias;
+        if (job.lut)
+            SplitSum(df, *job.lut, n_dot_v, roughness, scale, bias);
+        else
+            Analytic(df, n_dot_v, roughness, scale, bias);
+        const VF f0 = hn::Mul(hn::Set(df, 0.08f), load(13));  // UE4 convention (spec 2.3)
+        const VF env = hn::Add(hn::Mul(f0, scale), bias);
+        const VF ks_env = hn::Mul(hn::Set(df, job.k_s), env);
+        acc = {hn::Add(acc.x, hn::Mul(l.x, ks_env)), hn::Add(acc.y, hn::Mul(l.y, ks_env)),
+               hn::Add(acc.z, hn::Mul(l.z, ks_env))};
+    }
+    return acc;
+}
+
+void ProbeBatch(const ProbeView& probe, const Chain& chain, const ProbeInputs& in, float* r, float* g, float* b) {
+    if (in.count == 0) return;
+    const DF df;
+    const size_t N = hn::Lanes(df);
+    Job job;
+    job.probe = &probe;
+    job.chain = &chain;
+    job.lut = nullptr;
+    if (probe.env_brdf == EnvBrdfMode::SplitSum) {
+        const EnvBrdfLut* lut = probe.lut ? probe.lut : &env_brdf_lut();
+        // probe.cpp's env_brdf_split_sum falls back to the fit for an unusable table.
+        if (lut->size > 0 && lut->scale_bias.size() >= size_t(lut->size) * size_t(lut->size)) job.lut = lut;
+    }
+    const ProbeBox& box = probe.box;
+    job.box = box.parallax && box.box_max.x > box.box_min.x && box.box_max.y > box.box_min.y &&
+              box.box_max.z > box.box_min.z;
+    job.k_d = in.k_d, job.k_s = in.k_s;
+    const Streams s = {{in.wx, in.wy, in.wz, in.nx, in.ny, in.nz, in.vx, in.vy, in.vz, in.cr, in.cg, in.cb,
+                        in.roughness, in.specular},
+                       {r, g, b}};
+    float* const out[3] = {r, g, b};
+    size_t k = 0;
+    for (; k + N <= in.count; k += N) {
+        const V3 lo = ProbeVector(df, job, s, k);
+        hn::StoreU(lo.x, df, r + k);
+        hn::StoreU(lo.y, df, g + k);
+        hn::StoreU(lo.z, df, b + k);
+    }
+    if (k < in.count) {
+        // The last partial vector from zero-padded copies (zeros take the fallbacks, never
+        // NaN; their lanes are dropped).
+        const size_t rest = in.count - k;
+        HWY_ALIGN float pad[17][kMaxLanes] = {};
+        Streams ps;
+        for (int c = 0; c < 14; ++c) {
+            std::memcpy(pad[c], s.in[c] + k, rest * sizeof(float));
+            ps.in[c] = pad[c];
+        }
+        for (int c = 0; c < 3; ++c) {
+            std::memcpy(pad[14 + c], out[c] + k, rest * sizeof(float));
+            ps.acc[c] = pad[14 + c];
+        }
+        const V3 lo = ProbeVector(df, job, ps, 0);
+        HWY_ALIGN float lanes[kMaxLanes];
+        const VF results[3] = {lo.x, lo.y, lo.z};
+        for (int c = 0; c < 3; ++c) {
+            hn::Store(results[c], df, lanes);
+            std::memcpy(out[c] + k, lanes, rest * sizeof(float));
+        }
+    }
+}
+
+#endif  // HWY_TARGET == HWY_SCALAR
+
+}  // namespace HWY_NAMESPACE
+}  // namespace wc
+HWY_AFTER_NAMESPACE();
+
+#if HWY_ONCE
+
+namespace wc {
+
+HWY_EXPORT(ProbeBatch);
+
+void probe_lighting_batch_simd(const ProbeView& probe, const ProbeInputs& in, float* r, float* g, float* b) {
+    probe_simd_detail::Chain chain;
+    const CubeMap* map = probe.specular;
+    // A chain longer than kMaxChainLevels (a 2^31 base) is not a probe; the reference handles it.
+    if (map && map->levels.size() > size_t(probe_simd_detail::kMaxChainLevels)) {
+        probe_lighting_batch(probe, in, r, g, b);
+        return;
+    }
+    if (map) {
+        chain.levels = int(map->levels.size());
+        for (int i = 0; i < chain.levels; ++i) {
+            const CubeLevel& level = map->levels[size_t(i)];
+            chain.size[i] = float(level.size);
+            chain.last[i] = level.size - 1;
+            bool usable = level.size > 0;
+            const size_t need = usable ? size_t(level.size) * size_t(level.size) * 3 : 0;
+            for (const std::vector<float>& f : level.face) usable = usable && f.size() >= need;
+            for (int f = 0; f < kCubeFaces; ++f) chain.face[i][f] = usable ? level.face[f].data() : nullptr;
+        }
+    }
+    HWY_DYNAMIC_DISPATCH(ProbeBatch)(probe, chain, in, r, g, b);
+}
+
+}  // namespace wc
+
+#endif  // HWY_ONCE
