@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <ctime>
 #include <functional>
 #include <limits>
 #include <random>
@@ -237,10 +238,12 @@ TEST_CASE("probe prefilter level 0 is the base and R 0 samples it exactly", "[pr
 
 TEST_CASE("probe prefilter of a 128 base with 6 levels and 64 samples is fast", "[probe]") {
     const wc::CubeLevel base = level_from(128, [](glm::vec3 d) { return glm::vec3(d.x + 1.0f, d.y * d.y, 0.5f); });
-    const auto t0 = std::chrono::steady_clock::now();
+    // Process CPU time, not wall time: the suite runs on shared, loaded machines, and the
+    // prefilter is single-threaded. Measured about 125 ms (Release, EPYC, -O2 AVX-512 host).
+    const std::clock_t c0 = std::clock();
     const wc::CubeMap pre = wc::prefilter_ggx(base, wc::prefilter_levels_for_size(128), 64);
-    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    WARN("prefilter_ggx 128 px, 6 levels, 64 samples: " << seconds * 1e3 << " ms");
+    const double seconds = double(std::clock() - c0) / CLOCKS_PER_SEC;
+    WARN("prefilter_ggx 128 px, 6 levels, 64 samples: " << seconds * 1e3 << " ms CPU");
     CHECK(pre.levels.size() == 6);
     CHECK(pre.levels[5].size == 4);
     CHECK(seconds < 1.0);
@@ -553,27 +556,45 @@ TEST_CASE("probe lighting SIMD matches the scalar reference on every target", "[
     const wc::CubeLevel sky = level_from(32, [](glm::vec3 d) {
         return glm::vec3(1.0f + d.y + 3.0f * std::max(d.x, 0.0f), 0.5f + 0.4f * d.z, 2.0f * d.x * d.x);
     });
+    // Degenerate probes too: zero-size levels, no SH, no chain, an empty table (the fit).
+    wc::CubeMap zero_levels;
+    zero_levels.levels = {wc::CubeLevel{}, constant_level(2, glm::vec3(1.0f)), wc::CubeLevel{}};
+    const wc::EnvBrdfLut empty_lut;
+    const auto compare = [&](const wc::ProbeView& view, const char* what) {
+        for (const wc::SimdTarget& t : wc::supported_simd_targets()) {
+            const wc::ScopedSimdTarget scope(t);
+            for (size_t n = 0; n <= 68; ++n)
+                for (size_t shift : {size_t(0), size_t(1)}) {
+                    const size_t m = n == 68 ? 1000 : n;  // 0..67, and one long batch
+                    INFO("target " << t.name << " probe " << what << " n " << m << " shift " << shift);
+                    std::vector<float> rs(m + 2, 0.25f), gs(m + 2, 0.5f), bs(m + 2, 0.75f);
+                    std::vector<float> rr = rs, gr = gs, br = bs;
+                    const wc::ProbeInputs in = batch.inputs(shift, m, 0.9f, 1.1f);
+                    wc::probe_lighting_batch_simd(view, in, rs.data() + 1, gs.data() + 1, bs.data() + 1);
+                    wc::probe_lighting_batch(view, in, rr.data() + 1, gr.data() + 1, br.data() + 1);
+                    bool same = true;
+                    for (size_t k = 0; k < m + 2; ++k) same &= rs[k] == rr[k] && gs[k] == gr[k] && bs[k] == br[k];
+                    CHECK(same);
+                }
+        }
+    };
     for (wc::EnvBrdfMode mode : {wc::EnvBrdfMode::SplitSum, wc::EnvBrdfMode::Analytic})
         for (bool parallax : {true, false}) {
             TestProbe probe(sky, 8, mode, parallax);
-            for (const wc::SimdTarget& t : wc::supported_simd_targets()) {
-                const wc::ScopedSimdTarget scope(t);
-                for (size_t n = 0; n <= 67; ++n)
-                    for (size_t shift : {size_t(0), size_t(1)}) {
-                        INFO("target " << t.name << " mode " << int(mode) << " parallax " << parallax << " n " << n
-                                       << " shift " << shift);
-                        const size_t m = n == 67 ? 1000 : n;  // and one long batch
-                        std::vector<float> rs(m + 2, 0.25f), gs(m + 2, 0.5f), bs(m + 2, 0.75f);
-                        std::vector<float> rr = rs, gr = gs, br = bs;
-                        const wc::ProbeInputs in = batch.inputs(shift, m, 0.9f, 1.1f);
-                        wc::probe_lighting_batch_simd(probe.view, in, rs.data() + 1, gs.data() + 1, bs.data() + 1);
-                        wc::probe_lighting_batch(probe.view, in, rr.data() + 1, gr.data() + 1, br.data() + 1);
-                        bool same = true;
-                        for (size_t k = 0; k < m + 2; ++k) same &= rs[k] == rr[k] && gs[k] == gr[k] && bs[k] == br[k];
-                        CHECK(same);
-                    }
-            }
+            compare(probe.view, parallax ? "sky parallax" : "sky");
         }
+    TestProbe probe(sky, 8, wc::EnvBrdfMode::SplitSum, true);
+    wc::ProbeView view = probe.view;
+    view.specular = &zero_levels;
+    compare(view, "zero-size levels");
+    view = probe.view;
+    view.irradiance = nullptr;
+    view.lut = &empty_lut;
+    compare(view, "no SH and an empty table");
+    view = probe.view;
+    view.specular = nullptr;
+    compare(view, "no chain");
+    compare(wc::ProbeView{}, "nothing");
 }
 
 TEST_CASE("probe lighting timing scalar vs SIMD", "[.probe_bench]") {
