@@ -57,4 +57,25 @@ int run_animate(const AnimateOptions& options);
 int run_eval(const EvalOptions& options);
 int run_bench(const BenchOptions& options);
 
+// wetcloth reference / wetcloth compare (apps/reference_command.cpp): the reference renderer
+// and the error metrics of speed against error (issue 6).
+struct ReferenceOptions {
+    SceneOptions scene;
+    std::optional<double> time;
+    int spp = 8;  // N: N x N samples per pixel
+    bool no_jitter = false;
+    std::string out = "reference.png";
+    std::string linear_out;
+    CLI::App* command = nullptr;  // set by add_reference_command
+};
+struct CompareOptions {
+    std::string a, b;
+    bool json = false;
+    CLI::App* command = nullptr;  // set by add_compare_command
+};
+void add_reference_command(CLI::App& app, ReferenceOptions& options);
+void add_compare_command(CLI::App& app, CompareOptions& options);
+int run_reference(const ReferenceOptions& options);
+int run_compare(const CompareOptions& options);
+
 }  // namespace wc::app

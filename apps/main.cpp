@@ -68,6 +68,11 @@ int main(int argc, char** argv) {
         ->check(CLI::Range(size_t(1), size_t(1) << 28))
         ->capture_default_str();
 
+    wc::app::ReferenceOptions reference_opts;
+    wc::app::add_reference_command(app, reference_opts);
+    wc::app::CompareOptions compare_opts;
+    wc::app::add_compare_command(app, compare_opts);
+
     // CLI11 reports an unknown command word only as "a subcommand is required": name it.
     if (argc > 1 && argv[1][0] != '-') {
         bool known = false;
@@ -94,6 +99,8 @@ int main(int argc, char** argv) {
         if (*eval) return wc::app::run_eval(eval_opts);
         if (*bench) return wc::app::run_bench(bench_opts);
         if (*bench_noise) return wc::run_bench_noise(noise_points, stdout);
+        if (*reference_opts.command) return wc::app::run_reference(reference_opts);
+        if (*compare_opts.command) return wc::app::run_compare(compare_opts);
     } catch (const wc::Error& e) {
         print_error(e.what());
         return 1;
