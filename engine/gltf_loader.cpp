@@ -1358,8 +1358,41 @@ private:
             }
         }
         if (node.camera >= 0 && !scene_.camera.present) read_camera(node.camera, world);
+        read_probe_node(index, name, world);
         auto light = node.extensions.find("KHR_lights_punctual");
         if (light != node.extensions.end()) read_light(index, light->second, world);
+    }
+
+    // extras.reflection_probe = {"extent": [x, y, z]}: a probe at the node's world position whose
+    // parallax box is the axis-aligned box of that full size (world units) centred there.
+    void read_probe_node(int index, const std::string& name, const glm::mat4& world) {
+        const json* nodes = member(doc_, "nodes");
+        if (!nodes || !nodes->is_array() || static_cast<size_t>(index) >= nodes->size()) return;
+        const json* extras = member((*nodes)[static_cast<size_t>(index)], "extras");
+        const json* probe = extras ? member(*extras, "reflection_probe") : nullptr;
+        if (!probe) return;
+        const std::string where = name + ": extras.reflection_probe";
+        if (!probe->is_object()) fail(where + " must be an object {\"extent\": [x, y, z]}, got " + quoted(probe->dump()));
+        const json* extent = member(*probe, "extent");
+        if (!extent) fail(where + " has no \"extent\" (expected [x, y, z], each > 0)");
+        bool ok = extent->is_array() && extent->size() == 3;
+        glm::vec3 e(0.0f);
+        for (size_t k = 0; ok && k < 3; ++k) {
+            const json& c = (*extent)[k];
+            ok = c.is_number() && std::isfinite(c.get<double>()) && c.get<double>() > 0.0 &&
+                 c.get<double>() <= std::numeric_limits<float>::max();
+            if (ok) e[static_cast<int>(k)] = c.get<float>();
+        }
+        if (!ok || !(e.x > 0.0f && e.y > 0.0f && e.z > 0.0f))
+            fail(where + ".extent must be 3 finite numbers > 0, got " + quoted(extent->dump()));
+        const glm::vec3 position(world[3]);
+        if (!(std::isfinite(position.x) && std::isfinite(position.y) && std::isfinite(position.z)))
+            fail(where + ": the node's world position is not finite");
+        ProbeNode node;
+        node.name = name;
+        node.position = position;
+        node.extent = e;
+        scene_.probes.push_back(node);
     }
 
     void read_camera(int index, const glm::mat4& world) {

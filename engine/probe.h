@@ -53,6 +53,12 @@ struct ProbePlan {
 };
 ProbePlan plan_probes(const Scene& scene, const glm::mat4& view_proj);
 
+// The assignment rule of plan_probes against given boxes (e.g. loaded probes): per
+// Scene::instances entry, the index of the box that holds the visible wet instance's bounds'
+// centre (several: the one whose position is nearest that centre), else of the nearest
+// position; -1 for invisible or dry instances, or when there is no box.
+std::vector<int> assign_probes(const Scene& scene, const glm::mat4& view_proj, const std::vector<ProbeBox>& boxes);
+
 struct BakeSettings {
     int size = 128;       // texels per face edge of level 0 (4..2048, else wc::Error)
     int samples = 64;     // GGX samples per texel for the prefiltered levels

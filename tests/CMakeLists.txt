@@ -17,6 +17,7 @@ file(GLOB WETCLOTH_ENGINE_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/en
 add_executable(wetcloth_engine_tests main.cpp support.cpp ${WETCLOTH_ENGINE_TESTS})
 target_link_libraries(wetcloth_engine_tests PRIVATE wetcloth_engine Catch2::Catch2 PkgConfig::OIIO TBB::tbb)
 target_compile_definitions(wetcloth_engine_tests PRIVATE ${WETCLOTH_TEST_DEFINITIONS})
+target_link_libraries(wetcloth_engine_tests PRIVATE embree)  # test_probe.cpp provokes an Embree error
 catch_discover_tests(wetcloth_engine_tests TEST_PREFIX "engine: ")
 
 # apps/: the wetcloth command line, run as a user would.
