@@ -21,7 +21,8 @@ struct Lobe {
     float n_dot_l;   // max(n.l, 0)
 };
 
-inline Lobe specular_lobe(glm::vec3 n, glm::vec3 v, glm::vec3 l, float roughness, float specular) {
+inline Lobe specular_lobe(glm::vec3 n, glm::vec3 v, glm::vec3 l, float roughness, float specular,
+                          bool fast_smith) {
     glm::vec3 h = v + l;
     const float h_length2 = dot3(h, h);
     if (h_length2 > kMinHalfVectorLength2) {
@@ -41,9 +42,10 @@ inline Lobe specular_lobe(glm::vec3 n, glm::vec3 v, glm::vec3 l, float roughness
     const float alpha = ggx_alpha(roughness);
     const float f0 = 0.08f * specular;  // UE4 convention (spec 2.3)
     // n.l = 0 leaves every factor finite (V's denominator is at least kMinNdotV kMinGgxAlpha),
-    // so the product with n.l is an exact 0 without a branch.
-    const float lobe = d_ggx(n_dot_h, alpha) * v_smith_ggx_correlated(n_dot_v, n_dot_l, alpha) *
-                       f_schlick(v_dot_h, f0);
+    // so the product with n.l is an exact 0 without a branch (the fast V's likewise).
+    const float vis = fast_smith ? v_smith_ggx_correlated_fast(n_dot_v, n_dot_l, alpha)
+                                 : v_smith_ggx_correlated(n_dot_v, n_dot_l, alpha);
+    const float lobe = d_ggx(n_dot_h, alpha) * vis * f_schlick(v_dot_h, f0);
     return {lobe, n_dot_l};
 }
 
@@ -86,6 +88,15 @@ float v_smith_ggx_correlated(float n_dot_v, float n_dot_l, float alpha) {
     return 0.5f / (lambda_v + lambda_l);
 }
 
+// Hammon 2017 (Filament's V_SmithGGXCorrelated_Fast): the square roots of the exact V replaced
+// by their chords, V = 0.5 / (n.l (n.v (1 - a) + a) + n.v (n.l (1 - a) + a)).
+float v_smith_ggx_correlated_fast(float n_dot_v, float n_dot_l, float alpha) {
+    const float one_minus_a = 1.0f - alpha;
+    const float lambda_v = n_dot_l * (n_dot_v * one_minus_a + alpha);
+    const float lambda_l = n_dot_v * (n_dot_l * one_minus_a + alpha);
+    return 0.5f / (lambda_v + lambda_l);
+}
+
 // Spec 2.3: F = F0 + (1 - F0)(1 - v.h)^5.
 float f_schlick(float v_dot_h, float f0) {
     const float x = 1.0f - v_dot_h;
@@ -102,8 +113,8 @@ float ggx_alpha(float roughness) {
 
 // Spec 2.3: (k_d C / pi + k_s D_GGX V F) max(n.l, 0).
 glm::vec3 brdf_cos(glm::vec3 n, glm::vec3 v, glm::vec3 l, glm::vec3 color, float roughness,
-                   float specular, float k_d, float k_s) {
-    const Lobe lobe = specular_lobe(n, v, l, roughness, specular);
+                   float specular, float k_d, float k_s, bool fast_smith) {
+    const Lobe lobe = specular_lobe(n, v, l, roughness, specular, fast_smith);
     const float spec = k_s * lobe.specular;
     return {(k_d * color.x / kPi + spec) * lobe.n_dot_l,
             (k_d * color.y / kPi + spec) * lobe.n_dot_l,
@@ -111,8 +122,9 @@ glm::vec3 brdf_cos(glm::vec3 n, glm::vec3 v, glm::vec3 l, glm::vec3 color, float
 }
 
 // Spec 2.3: f_CT max(n.l, 0).
-float cook_torrance_cos(glm::vec3 n, glm::vec3 v, glm::vec3 l, float roughness, float specular) {
-    const Lobe lobe = specular_lobe(n, v, l, roughness, specular);
+float cook_torrance_cos(glm::vec3 n, glm::vec3 v, glm::vec3 l, float roughness, float specular,
+                        bool fast_smith) {
+    const Lobe lobe = specular_lobe(n, v, l, roughness, specular, fast_smith);
     return lobe.specular * lobe.n_dot_l;
 }
 

@@ -32,6 +32,14 @@ float d_ggx(float n_dot_h, float alpha);
 // V_SmithGGXCorrelated = 0.5 / (n.l sqrt((n.v)^2 (1-a^2) + a^2) + n.v sqrt((n.l)^2 (1-a^2) + a^2))
 // (spec 2.3; Heitz 2014, as in Filament)
 float v_smith_ggx_correlated(float n_dot_v, float n_dot_l, float alpha);
+// Quality option "fast Smith-GGX" (ShadeQuality::fast_smith):
+// V = 0.5 / (n.l (n.v (1-a) + a) + n.v (n.l (1-a) + a))  (Hammon 2017, "PBR Diffuse Lighting
+// for GGX+Smith Microsurfaces", GDC; Filament's V_SmithGGXCorrelated_Fast). Each square root
+// sqrt(x^2 (1-a^2) + a^2) is replaced by its chord x (1-a) + a: equal at x = 0 and 1, above it
+// in between (the root is convex in x), and at most sqrt(2) times it ((p + q)^2 <= 2 (p^2 + q^2)
+// and (1-a)^2 <= 1-a^2). So V_fast / V is in [1/sqrt(2), 1]: at most 29.3% low, the worst near
+// n.v = n.l = a for small a (grazing on wet cloth); tests/material/test_quality.cpp measures it.
+float v_smith_ggx_correlated_fast(float n_dot_v, float n_dot_l, float alpha);
 // F_Schlick = F0 + (1 - F0)(1 - v.h)^5  (spec 2.3; Schlick 1994)
 float f_schlick(float v_dot_h, float f0);
 
@@ -39,12 +47,14 @@ float f_schlick(float v_dot_h, float f0);
 float ggx_alpha(float roughness);
 
 // f(l, v) n.l for one directional light: (k_d C / pi + k_s f_CT) max(n.l, 0)  (spec 2.3).
-// n, v, l are unit vectors. Returns reflected radiance per unit irradiance.
+// n, v, l are unit vectors. Returns reflected radiance per unit irradiance. fast_smith: V is
+// v_smith_ggx_correlated_fast instead of v_smith_ggx_correlated (ShadeQuality::fast_smith).
 glm::vec3 brdf_cos(glm::vec3 n, glm::vec3 v, glm::vec3 l, glm::vec3 color, float roughness,
-                   float specular, float k_d, float k_s);
+                   float specular, float k_d, float k_s, bool fast_smith = false);
 
 // Specular lobe only, f_CT(l, v) max(n.l, 0), for the white-furnace tests.
-float cook_torrance_cos(glm::vec3 n, glm::vec3 v, glm::vec3 l, float roughness, float specular);
+float cook_torrance_cos(glm::vec3 n, glm::vec3 v, glm::vec3 l, float roughness, float specular,
+                        bool fast_smith = false);
 
 // sRGB transfer function (IEC 61966-2-1), input clamped to [0, 1].
 float srgb_encode(float linear);

@@ -27,6 +27,7 @@
 #include "material/noise_simd.h"
 
 #include <algorithm>
+#include <cfloat>
 #include <cmath>
 #include <cstring>
 
@@ -793,6 +794,77 @@ HWY_INLINE void MaskMBlock(const WetParams& params, const WetFrame& frame,
         [&](size_t k) { out[k] = mask_M(d[k], out[k]); });
 }
 
+// M with the print edge box-filtered over the pixel footprint, as wet_mask.cpp's
+// mask_M_filtered: D at uv, uv + duv/dx and uv + duv/dy, fw = |D_x - D| + |D_y - D| (0 where
+// an offset uv is not finite), then the box filter of the step, or the hard step where fw is
+// not in (0, FLT_MAX].
+HWY_INLINE void MaskMFilteredBlock(const WetParams& params, const WetFrame& frame,
+                                   const float* HWY_RESTRICT u, const float* HWY_RESTRICT v,
+                                   const float* HWY_RESTRICT dudx, const float* HWY_RESTRICT dvdx,
+                                   const float* HWY_RESTRICT dudy, const float* HWY_RESTRICT dvdy,
+                                   const float* HWY_RESTRICT px, const float* HWY_RESTRICT py,
+                                   const float* HWY_RESTRICT pz, float* HWY_RESTRICT out, size_t m) {
+    HWY_ALIGN float d[kChunk], d_x[kChunk], d_y[kChunk], ou[kChunk], ov[kChunk];
+    MaskDBlock(params, u, v, d, m);
+    // uv + duv along one screen axis, then D there.
+    const auto offset_d = [&](const float* HWY_RESTRICT du, const float* HWY_RESTRICT dv,
+                              float* HWY_RESTRICT dst) {
+        ElementWise(
+            m,
+            [&](auto df, size_t k) {
+                hn::Store(hn::Add(hn::LoadU(df, u + k), hn::LoadU(df, du + k)), df, ou + k);
+                hn::Store(hn::Add(hn::LoadU(df, v + k), hn::LoadU(df, dv + k)), df, ov + k);
+            },
+            [&](size_t k) { ou[k] = u[k] + du[k], ov[k] = v[k] + dv[k]; });
+        MaskDBlock(params, ou, ov, dst, m);
+    };
+    offset_d(dudx, dvdx, d_x);
+    offset_d(dudy, dvdy, d_y);
+    ThresholdBlock(params, frame, px, py, pz, out, m);
+    ElementWise(
+        m,
+        [&](auto df, size_t k) {
+            const auto zero = hn::Zero(df), one = hn::Set(df, 1.0f);
+            const auto D = hn::Load(df, d + k);
+            const auto w = hn::LoadU(df, out + k);
+            const auto u0 = hn::LoadU(df, u + k), v0 = hn::LoadU(df, v + k);
+            const auto finite = hn::And(
+                hn::And(hn::IsFinite(hn::Add(u0, hn::LoadU(df, dudx + k))),
+                        hn::IsFinite(hn::Add(v0, hn::LoadU(df, dvdx + k)))),
+                hn::And(hn::IsFinite(hn::Add(u0, hn::LoadU(df, dudy + k))),
+                        hn::IsFinite(hn::Add(v0, hn::LoadU(df, dvdy + k)))));
+            const auto fw = hn::IfThenElseZero(
+                finite, hn::Add(hn::Abs(hn::Sub(hn::Load(df, d_x + k), D)),
+                                hn::Abs(hn::Sub(hn::Load(df, d_y + k), D))));
+            const auto filter = hn::And(hn::Gt(fw, zero), hn::Le(fw, hn::Set(df, FLT_MAX)));
+            // Lanes without a footprint divide by 0 here; the select drops them.
+            const auto x = hn::Add(hn::Div(hn::Sub(w, D), fw), hn::Set(df, 0.5f));
+            const auto coverage = hn::IfThenElse(hn::Ge(x, one), one, hn::IfThenElseZero(hn::Gt(x, zero), x));
+            const auto in_range = hn::Ge(D, zero);
+            const auto filtered = hn::IfThenElseZero(in_range, hn::Mul(hn::Sub(one, D), coverage));
+            const auto hard = hn::IfThenElseZero(hn::And(in_range, hn::Le(D, w)), hn::Sub(one, D));
+            hn::StoreU(hn::IfThenElse(filter, filtered, hard), df, out + k);
+        },
+        [&](size_t k) {
+            float fw = 0.0f;
+            if (std::isfinite(u[k] + dudx[k]) && std::isfinite(v[k] + dvdx[k]) &&
+                std::isfinite(u[k] + dudy[k]) && std::isfinite(v[k] + dvdy[k]))
+                fw = std::fabs(d_x[k] - d[k]) + std::fabs(d_y[k] - d[k]);
+            out[k] = mask_M_filtered(d[k], fw, out[k]);
+        });
+}
+
+void MaskFilteredBatch(const WetParams& params, const WetFrame& frame, const float* u,
+                       const float* v, const float* dudx, const float* dvdx, const float* dudy,
+                       const float* dvdy, const float* px, const float* py, const float* pz,
+                       float* out, size_t n) {
+    for (size_t base = 0; base < n; base += kChunk) {
+        const size_t m = std::min(kChunk, n - base);
+        MaskMFilteredBlock(params, frame, u + base, v + base, dudx + base, dvdx + base,
+                           dudy + base, dvdy + base, px + base, py + base, pz + base, out + base, m);
+    }
+}
+
 // Exported entry points: whole batches, block by block.
 void Noise3Batch(const float* x, const float* y, const float* z, float* out, size_t n,
                  int32_t ix, int32_t iy, int32_t iz) {
@@ -844,6 +916,7 @@ namespace wc {
 HWY_EXPORT(Noise3Batch);
 HWY_EXPORT(Noise2Batch);
 HWY_EXPORT(MaskBatch);
+HWY_EXPORT(MaskFilteredBatch);
 HWY_EXPORT(ActiveTarget);
 HWY_EXPORT(VectorBits);
 HWY_EXPORT(LookupName);
@@ -932,6 +1005,14 @@ void mask_threshold_batch(const WetParams& params, const WetFrame& frame, const 
 void mask_M_batch(const WetParams& params, const WetFrame& frame, const float* u, const float* v,
                   const float* px, const float* py, const float* pz, float* out, size_t n) {
     HWY_DYNAMIC_DISPATCH(MaskBatch)(kMaskM, params, frame, u, v, px, py, pz, out, n);
+}
+
+void mask_M_filtered_batch(const WetParams& params, const WetFrame& frame, const float* u,
+                           const float* v, const float* dudx, const float* dvdx, const float* dudy,
+                           const float* dvdy, const float* px, const float* py, const float* pz,
+                           float* out, size_t n) {
+    if (n == 0) return;
+    HWY_DYNAMIC_DISPATCH(MaskFilteredBatch)(params, frame, u, v, dudx, dvdx, dudy, dvdy, px, py, pz, out, n);
 }
 
 // --- Targets -------------------------------------------------------------------------------

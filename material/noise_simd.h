@@ -69,6 +69,18 @@ void mask_threshold_batch(const WetParams& params, const WetFrame& frame, const 
 void mask_M_batch(const WetParams& params, const WetFrame& frame, const float* u, const float* v,
                   const float* px, const float* py, const float* pz, float* out, size_t n);
 
+// out[k] = mask_M_filtered(params, uv[k], (dudx[k], dvdx[k]), (dudy[k], dvdy[k]), w_P(t) at p[k])
+// (wet_mask.h: the print edge box-filtered over the pixel footprint, spec 2.2's quality
+// option), fused: three D evaluations per point (uv, uv + duv/dx, uv + duv/dy) and the
+// threshold of mask_threshold_batch. Bit-exact to that reference fed mask_threshold_batch's w,
+// so bit-exact where the threshold is (every f but 2); where the static term's 1-ulp budget
+// for f == 2 moves w, M moves with it: by at most (1 - D) min(1, |dw| / fw) on an edge pixel
+// (coverage strictly between 0 and 1), or, where fw = 0, the switch of mask_M_batch.
+void mask_M_filtered_batch(const WetParams& params, const WetFrame& frame, const float* u,
+                           const float* v, const float* dudx, const float* dvdx, const float* dudy,
+                           const float* dvdy, const float* px, const float* py, const float* pz,
+                           float* out, size_t n);
+
 // --- Targets ---------------------------------------------------------------------------------
 
 // One instruction-set target compiled into these kernels and runnable on this CPU.

@@ -22,6 +22,15 @@ struct AnalyticLighting {
     glm::vec3 ambient_radiance{0.0f};
 };
 
+// Quality options of the material (issue 6), each measurable; default: neither, today's bits.
+struct ShadeQuality {
+    // V_SmithGGXCorrelated_Fast instead of the exact V (brdf.h: within [1/sqrt(2), 1] of it).
+    bool fast_smith = false;
+    // The print edge box-filtered over the pixel footprint (wet_mask.h mask_M_filtered), from
+    // the screen derivatives of uv in ShadeInputs; without them the hard step. Wet only.
+    bool mask_filter = false;
+};
+
 // Inputs for n points, structure of arrays. Normals and view vectors need not be unit length.
 struct ShadeInputs {
     size_t count = 0;
@@ -33,6 +42,10 @@ struct ShadeInputs {
     // Optional: M per point, already computed (the profiler times the mask kernels apart);
     // the wet kernels then skip D and w_P(t). Null: computed here.
     const float* mask = nullptr;
+    ShadeQuality quality;
+    // Optional: the screen derivatives of uv per point (d(u, v)/dx, d(u, v)/dy, one pixel
+    // step), used only with quality.mask_filter and only when all four are set.
+    const float *dudx = nullptr, *dvdx = nullptr, *dudy = nullptr, *dvdy = nullptr;
 };
 
 // Outputs: linear outgoing radiance L_o (before exposure); mask may be null (M per point).
@@ -54,11 +67,12 @@ struct DryParams {
 };
 
 // Wet cloth, analytic mode: D (2.1), w_P(t) (2.2), M, C, R, S and the BRDF (2.3):
-// L_o = sum_lights f(l, v) E max(n.l, 0) + L_a C.
+// L_o = sum_lights f(l, v) E max(n.l, 0) + L_a C. Honours in.quality (both options).
 void shade_wet_batch(const WetParams& params, const WetFrame& frame, const AnalyticLighting& lighting,
                      const ShadeInputs& in, const ShadeOutputs& out);
 
 // Dry material, analytic mode: same lighting with C = B, R = roughness, S = specular.
+// Honours in.quality.fast_smith (mask_filter has nothing to filter here).
 void shade_dry_batch(const DryParams& params, const AnalyticLighting& lighting, const ShadeInputs& in,
                      const ShadeOutputs& out);
 

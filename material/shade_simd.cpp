@@ -108,7 +108,7 @@ struct Surface {
 // Spec 2.3 analytic lighting, shade.cpp's analytic_radiance with brdf.cpp's brdf_cos and
 // specular_lobe inlined: sum_i (k_d C / pi + k_s D V F) max(n.l_i, 0) E_i + L_a C.
 HWY_INLINE V3 Radiance(DF df, const AnalyticLighting& lighting, const V3& n, const V3& v,
-                       const Surface& s, float k_d, float k_s) {
+                       const Surface& s, float k_d, float k_s, bool fast_smith) {
     const VF zero = hn::Zero(df), one = hn::Set(df, 1.0f);
     const VF pi = hn::Set(df, kPi);
     // ggx_alpha: a = R^2, floored (a NaN R also gives the floor).
@@ -118,6 +118,7 @@ HWY_INLINE V3 Radiance(DF df, const AnalyticLighting& lighting, const V3& n, con
     const VF a2 = hn::Mul(alpha, alpha);
     const VF a2m1 = hn::Sub(a2, one);
     const VF one_minus_a2 = hn::Sub(one, a2);
+    const VF one_minus_a = hn::Sub(one, alpha);
     const VF f0 = hn::Mul(hn::Set(df, 0.08f), s.specular);  // UE4 convention (spec 2.3)
     const VF one_minus_f0 = hn::Sub(one, f0);
     const VF kd = hn::Set(df, k_d), ks = hn::Set(df, k_s);
@@ -143,11 +144,16 @@ HWY_INLINE V3 Radiance(DF df, const AnalyticLighting& lighting, const V3& n, con
         // d_ggx = a^2 / (pi d d), d = (n.h)^2 (a^2 - 1) + 1.
         const VF d = hn::Add(hn::Mul(hn::Mul(n_dot_h, n_dot_h), a2m1), one);
         const VF d_ggx = hn::Div(a2, hn::Mul(hn::Mul(pi, d), d));
-        // v_smith_ggx_correlated = 0.5 / (n.l sqrt((n.v)^2 (1 - a^2) + a^2) + n.v sqrt(...)).
-        const VF lambda_v =
-            hn::Mul(n_dot_l, hn::Sqrt(hn::Add(hn::Mul(hn::Mul(n_dot_v, n_dot_v), one_minus_a2), a2)));
-        const VF lambda_l =
-            hn::Mul(n_dot_v, hn::Sqrt(hn::Add(hn::Mul(hn::Mul(n_dot_l, n_dot_l), one_minus_a2), a2)));
+        VF lambda_v, lambda_l;
+        if (fast_smith) {
+            // v_smith_ggx_correlated_fast = 0.5 / (n.l (n.v (1 - a) + a) + n.v (n.l (1 - a) + a)).
+            lambda_v = hn::Mul(n_dot_l, hn::Add(hn::Mul(n_dot_v, one_minus_a), alpha));
+            lambda_l = hn::Mul(n_dot_v, hn::Add(hn::Mul(n_dot_l, one_minus_a), alpha));
+        } else {
+            // v_smith_ggx_correlated = 0.5 / (n.l sqrt((n.v)^2 (1 - a^2) + a^2) + n.v sqrt(...)).
+            lambda_v = hn::Mul(n_dot_l, hn::Sqrt(hn::Add(hn::Mul(hn::Mul(n_dot_v, n_dot_v), one_minus_a2), a2)));
+            lambda_l = hn::Mul(n_dot_v, hn::Sqrt(hn::Add(hn::Mul(hn::Mul(n_dot_l, n_dot_l), one_minus_a2), a2)));
+        }
         const VF vis = hn::Div(hn::Set(df, 0.5f), hn::Add(lambda_v, lambda_l));
         // f_schlick = F0 + (1 - F0) x^5, x = 1 - v.h.
         const VF x = hn::Sub(one, v_dot_h);
@@ -176,7 +182,7 @@ struct Streams {
 // One vector of points starting at k: unit n and v (shade.cpp's unit_normal_and_view), the
 // surface, the radiance.
 HWY_INLINE V3 ShadeVector(DF df, const ShadeJob& job, const AnalyticLighting& lighting,
-                          const Streams& s, const float* M, size_t k, Surface& surface) {
+                          const Streams& s, const float* M, size_t k, bool fast_smith, Surface& surface) {
     MF has_n, has_v;
     const V3 n_unit = Normalize(df, {hn::LoadU(df, s.nx + k), hn::LoadU(df, s.ny + k), hn::LoadU(df, s.nz + k)}, has_n);
     const V3 v_unit = Normalize(df, {hn::LoadU(df, s.vx + k), hn::LoadU(df, s.vy + k), hn::LoadU(df, s.vz + k)}, has_v);
@@ -209,7 +215,7 @@ HWY_INLINE V3 ShadeVector(DF df, const ShadeJob& job, const AnalyticLighting& li
         k_d = job.dry->k_d;
         k_s = job.dry->k_s;
     }
-    return Radiance(df, lighting, n, v, surface, k_d, k_s);
+    return Radiance(df, lighting, n, v, surface, k_d, k_s, fast_smith);
 }
 
 // Points per block: the mask kernels' block size.
@@ -222,10 +228,16 @@ void ShadeBatch(const ShadeJob& job, const AnalyticLighting& lighting, const Sha
     const DF df;
     const size_t N = hn::Lanes(df);
     HWY_ALIGN float M[kBlock];
+    const bool fast_smith = in.quality.fast_smith;
+    const bool filter = in.quality.mask_filter && in.dudx && in.dvdx && in.dudy && in.dvdy;
     for (size_t base = 0; base < in.count; base += kBlock) {
         const size_t m = std::min(kBlock, in.count - base);
         if (job.wet && in.mask) {
             std::memcpy(M, in.mask + base, m * sizeof(float));
+        } else if (job.wet && filter) {
+            mask_M_filtered_batch(*job.wet, *job.frame, in.u + base, in.v + base, in.dudx + base,
+                                  in.dvdx + base, in.dudy + base, in.dvdy + base, in.px + base,
+                                  in.py + base, in.pz + base, M, m);
         } else if (job.wet) {
             mask_M_batch(*job.wet, *job.frame, in.u + base, in.v + base, in.px + base,
                          in.py + base, in.pz + base, M, m);
@@ -237,7 +249,7 @@ void ShadeBatch(const ShadeJob& job, const AnalyticLighting& lighting, const Sha
         size_t k = 0;
         for (; k + N <= m; k += N) {
             Surface surface;
-            const V3 lo = ShadeVector(df, job, lighting, s, M, k, surface);
+            const V3 lo = ShadeVector(df, job, lighting, s, M, k, fast_smith, surface);
             hn::StoreU(lo.x, df, out.r + base + k);
             hn::StoreU(lo.y, df, out.g + base + k);
             hn::StoreU(lo.z, df, out.b + base + k);
@@ -260,7 +272,7 @@ void ShadeBatch(const ShadeJob& job, const AnalyticLighting& lighting, const Sha
             HWY_ALIGN float pm[kMaxLanes] = {};
             std::memcpy(pm, M + k, rest * sizeof(float));
             Surface surface;
-            const V3 lo = ShadeVector(df, job, lighting, ps, pm, 0, surface);
+            const V3 lo = ShadeVector(df, job, lighting, ps, pm, 0, fast_smith, surface);
             HWY_ALIGN float lanes[8][kMaxLanes];
             const VF results[8] = {lo.x, lo.y, lo.z, surface.color.x, surface.color.y, surface.color.z,
                                    surface.roughness, surface.specular};

@@ -7,6 +7,10 @@
 // operations in the same order, so its output has the bits of shade_wet_batch wherever M does;
 // M differs only where the static term's 1-ulp budget for f == 2 (see static_term_batch)
 // moves w_P(t) across D, i.e. exactly on a print's edge. Zeros may differ in sign.
+// Both honour in.quality as the scalar batches do, with the same contract: fast_smith changes
+// V in both alike (bit-exact); mask_filter computes M with mask_M_filtered_batch, which has the
+// bits of mask_M_filtered except where the same 1-ulp budget moves w (then M moves by at most
+// (1 - D) min(1, |dw| / fw) on an edge pixel), and the colours follow M bit for bit.
 #pragma once
 
 #include "material/shade.h"

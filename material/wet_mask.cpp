@@ -89,4 +89,27 @@ float mask_M(float D, float w) { return (D >= 0.0f && D <= w) ? 1.0f - D : 0.0f;
 
 double mask_M_double(double D, double w) { return (D >= 0.0 && D <= w) ? 1.0 - D : 0.0; }
 
+// Box filter of the step D <= w over a footprint of width fw in D (the linearized D over the
+// pixel), the fraction of it that is wet: clamp((w - D) / fw + 0.5, 0, 1).
+float mask_M_filtered(float D, float fw, float w) {
+    if (!(fw > 0.0f && fw <= std::numeric_limits<float>::max())) return mask_M(D, w);
+    const float x = (w - D) / fw + 0.5f;
+    const float coverage = x >= 1.0f ? 1.0f : (x > 0.0f ? x : 0.0f);  // NaN gives 0
+    return D >= 0.0f ? (1.0f - D) * coverage : 0.0f;
+}
+
+// fw from forward differences of D along the pixel's uv derivatives; w's gradient left out.
+float mask_M_filtered(const WetParams& params, glm::vec2 uv, glm::vec2 duv_dx, glm::vec2 duv_dy, float w) {
+    const float D = mask_D(params, uv);
+    const float ux = uv.x + duv_dx.x, vx = uv.y + duv_dx.y;
+    const float uy = uv.x + duv_dy.x, vy = uv.y + duv_dy.y;
+    float fw = 0.0f;
+    if (std::isfinite(ux) && std::isfinite(vx) && std::isfinite(uy) && std::isfinite(vy)) {
+        const float d_x = mask_D(params, glm::vec2(ux, vx));
+        const float d_y = mask_D(params, glm::vec2(uy, vy));
+        fw = std::fabs(d_x - D) + std::fabs(d_y - D);
+    }
+    return mask_M_filtered(D, fw, w);
+}
+
 }  // namespace wc

@@ -39,4 +39,18 @@ float mask_threshold(float t, float moving, float static_value);
 float mask_M(float D, float w);
 double mask_M_double(double D, double w);
 
+// Quality option "mask filter" (spec 2.2: filtering the print edge over the pixel footprint).
+// A box filter of the step D <= w over a footprint where D spans fw:
+// M = (1 - D) clamp((w - D) / fw + 0.5, 0, 1) (0 where D < 0); the hard step mask_M(D, w)
+// where fw is not in (0, FLT_MAX]. Result in [0, 1 - D] for D in [0, 1]; NaN w gives 0.
+float mask_M_filtered(float D, float fw, float w);
+
+// The footprint of a pixel from forward differences of D along its screen derivatives of uv
+// (two more evaluations of D): fw = |D(uv + duv/dx) - D(uv)| + |D(uv + duv/dy) - D(uv)|, then
+// mask_M_filtered(D(uv), fw, w). The threshold's own change over the pixel is left out: w
+// varies with p at F_a = 3 per metre, D with uv at F_m 2^o = 24, 48 per uv unit, so across a
+// print's edge D moves far more than w. A non-finite uv + duv (NaN or infinite derivatives)
+// gives fw = 0: the hard step.
+float mask_M_filtered(const WetParams& params, glm::vec2 uv, glm::vec2 duv_dx, glm::vec2 duv_dy, float w);
+
 }  // namespace wc

@@ -42,14 +42,15 @@ double median_ns(size_t samples, int runs, Fn&& fn) {
 }
 
 struct Shading {
-    std::vector<float> u, v, px, py, pz, nx, ny, nz, vx, vy, vz, br, bg, bb, r, g, b, mask;
+    std::vector<float> u, v, px, py, pz, nx, ny, nz, vx, vy, vz, br, bg, bb, dudx, dvdx, dudy, dvdy, r, g, b, mask;
     ShadeInputs in;
     ShadeOutputs out;
 
     explicit Shading(size_t n) {
         std::mt19937 rng(7);
         std::uniform_real_distribution<float> unit(0.0f, 1.0f), signed_unit(-1.0f, 1.0f);
-        for (auto* a : {&u, &v, &px, &py, &pz, &nx, &ny, &nz, &vx, &vy, &vz, &br, &bg, &bb, &r, &g, &b, &mask})
+        for (auto* a : {&u, &v, &px, &py, &pz, &nx, &ny, &nz, &vx, &vy, &vz, &br, &bg, &bb, &dudx, &dvdx, &dudy,
+                        &dvdy, &r, &g, &b, &mask})
             a->resize(n);
         for (size_t k = 0; k < n; ++k) {
             // A metre-sized cloth: uv over [0, 1), object-space points in [-1, 1]^3, normals
@@ -59,6 +60,10 @@ struct Shading {
             nx[k] = 0.4f * signed_unit(rng), ny[k] = 1.0f, nz[k] = 0.4f * signed_unit(rng);
             vx[k] = 3.0f * signed_unit(rng), vy[k] = 2.0f + 3.0f * unit(rng), vz[k] = 3.0f * signed_unit(rng);
             br[k] = unit(rng), bg[k] = unit(rng), bb[k] = unit(rng);
+            // One pixel's uv step of that cloth seen at about 1000 pixels, any orientation.
+            const float angle = 6.2831853f * unit(rng), step = 1.0f / 1024.0f;
+            dudx[k] = step * std::cos(angle), dvdx[k] = step * std::sin(angle);
+            dudy[k] = -dvdx[k], dvdy[k] = dudx[k];
         }
         in.count = n;
         in.u = u.data(), in.v = v.data();
@@ -66,6 +71,7 @@ struct Shading {
         in.nx = nx.data(), in.ny = ny.data(), in.nz = nz.data();
         in.vx = vx.data(), in.vy = vy.data(), in.vz = vz.data();
         in.br = br.data(), in.bg = bg.data(), in.bb = bb.data();
+        in.dudx = dudx.data(), in.dvdx = dvdx.data(), in.dudy = dudy.data(), in.dvdy = dvdy.data();
         out = {r.data(), g.data(), b.data(), mask.data()};
     }
 };
@@ -110,11 +116,22 @@ int run_bench_noise(size_t points, FILE* out) {
             noise2_slice_simd(x.data(), y.data(), result.data(), points);
         });
         // Fewer runs of the one-lane SCALAR shading (about 0.1 s each at 10^6 points).
-        const double shade_ns = median_ns(points, target.vector_bits > 32 ? runs : 3, [&] {
-            shade_wet_batch_simd(params, frame, lighting, shading.in, shading.out);
-        });
-        std::fprintf(out, "target=%s bits=%d noise3_ns=%.3f mask2d_ns=%.3f shade_batch_ns=%.3f\n",
-                     target.name, target.vector_bits, noise3_ns, mask2d_ns, shade_ns);
+        const int shade_runs = target.vector_bits > 32 ? runs : 3;
+        const auto shade_with = [&](ShadeQuality quality) {
+            ShadeInputs in = shading.in;
+            in.quality = quality;
+            return median_ns(points, shade_runs, [&] { shade_wet_batch_simd(params, frame, lighting, in, shading.out); });
+        };
+        const double shade_ns = shade_with({});
+        // The quality options (shade.h ShadeQuality): the fast Smith-GGX V, and the print edge
+        // filtered over the pixel footprint (two more evaluations of D per point).
+        const double shade_fast_ns = shade_with({true, false});
+        const double shade_filtered_ns = shade_with({false, true});
+        std::fprintf(out,
+                     "target=%s bits=%d noise3_ns=%.3f mask2d_ns=%.3f shade_batch_ns=%.3f "
+                     "shade_fast_smith_ns=%.3f shade_filtered_ns=%.3f\n",
+                     target.name, target.vector_bits, noise3_ns, mask2d_ns, shade_ns, shade_fast_ns,
+                     shade_filtered_ns);
         std::fflush(out);
     }
     return 0;
