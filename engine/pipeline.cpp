@@ -4,6 +4,9 @@
 #include "engine/raster.h"
 #include "engine/tile_kernels.h"
 #include "material/brdf.h"
+#include "material/noise_simd.h"
+#include "material/probe.h"
+#include "material/probe_simd.h"
 #include "material/shade.h"
 #include "material/shade_simd.h"
 #include "material/wet_mask.h"
@@ -158,8 +161,23 @@ struct TileScratch {
             b[GatherBatch::kCapacity + GatherBatch::kPad], mask[GatherBatch::kCapacity + GatherBatch::kPad];
     };
     std::unique_ptr<Shade> shade = std::make_unique<Shade>();
+    // Probe mode and profiling: the surface the shading kernel leaves for the probe pass, the
+    // world positions it needs, and the mask's parts when they are timed apart.
+    struct Extra {
+        static constexpr uint32_t kSize = GatherBatch::kCapacity + GatherBatch::kPad;
+        alignas(64) float cr[kSize], cg[kSize], cb[kSize], roughness[kSize], specular[kSize];
+        alignas(64) float wx[kSize], wy[kSize], wz[kSize];
+        alignas(64) float D[kSize], w[kSize], M[kSize];
+    };
+    std::unique_ptr<Extra> extra = std::make_unique<Extra>();
+    int batch_probe = -1;
+    // Profiling (RenderSettings::profile): per-block tallies of the current tile.
+    uint32_t block_triangles[kBlocksPerTile * kBlocksPerTile];
+    uint32_t block_covered[kBlocksPerTile * kBlocksPerTile];
+    uint32_t block_helpers[kBlocksPerTile * kBlocksPerTile];
     FrameCounters counters;
     double raster_ms = 0, gather_ms = 0, shade_ms = 0, write_ms = 0;
+    double texture_ms = 0, mask_noise_ms = 0, threshold_noise_ms = 0, brdf_ms = 0, probe_ms = 0;
 };
 
 }  // namespace
@@ -184,6 +202,7 @@ struct Renderer::Impl {
     glm::mat4 view_proj{1.0f};
     glm::vec3 camera_position{0.0f};
     AnalyticLighting lighting;
+    AnalyticLighting direct_lighting;  // probe batches: the probe's irradiance replaces L_a
     std::vector<WetFrame> wet_frames;  // per material
     int tiles_x = 0, tiles_y = 0;
     float guard_x = 1.0f, guard_y = 1.0f;
@@ -210,6 +229,15 @@ struct Renderer::Impl {
     void merge_bins();
     void tile_stage(int tile, Frame& frame);
     void flush_batch(TileScratch& s, const TileRegion& region, Frame& frame);
+    void profile_tile_raster(TileScratch& s, const TileRegion& region, double raster_ms, Frame& frame) const;
+    void spread_over_tile(const TileRegion& region, double ms, Frame& frame) const;
+
+    // The probe a pixel of this instance samples: probe mode, a wet material (dry materials
+    // keep the analytic ambient: README "Reflection probes"), an assigned probe. Else -1.
+    int probe_of(uint32_t instance, int material) const {
+        if (settings.mode != ShadingMode::Probe || instance_probe.empty() || !scene.materials[material].wet) return -1;
+        return instance_probe[instance];
+    }
 };
 
 Renderer::Renderer(const Scene& scene) : impl_(std::make_unique<Impl>(scene)) {}
@@ -263,6 +291,8 @@ void Renderer::Impl::prepare_frame() {
     view_proj = setup.view_proj;
     camera_position = setup.camera_position;
     lighting = setup.lighting;
+    direct_lighting = lighting;
+    direct_lighting.ambient_radiance = glm::vec3(0.0f);
 
     wet_frames.assign(scene.materials.size(), WetFrame{});
     for (size_t m = 0; m < scene.materials.size(); ++m)
@@ -437,6 +467,13 @@ void Renderer::Impl::tile_stage(int tile, Frame& frame) {
     std::fill_n(s.depth, kTilePixels, 1.0f);
     std::fill_n(s.ids, kTilePixels, kNoTriangle);
     RasterCounts rc;
+    const bool profile = settings.profile;
+    if (profile) {
+        std::fill_n(s.block_triangles, kBlocksPerTile * kBlocksPerTile, 0u);
+        std::fill_n(s.block_covered, kBlocksPerTile * kBlocksPerTile, 0u);
+        rc.block_triangles = s.block_triangles;
+        rc.block_covered = s.block_covered;
+    }
     for (uint32_t k = 0; k < count; ++k) {
         if (simd)
             raster_triangle(bin[k]->setup, k, region, s.depth, s.ids, rc);
@@ -449,25 +486,34 @@ void Renderer::Impl::tile_stage(int tile, Frame& frame) {
     s.seen.assign(count, 0);
     for (int p = 0; p < kTilePixels; ++p)
         if (s.ids[p] != kNoTriangle) s.seen[s.ids[p]] = 1;
-    s.raster_ms += ms_since(start);
+    const double raster_ms = ms_since(start);
+    s.raster_ms += raster_ms;
+    if (profile) profile_tile_raster(s, region, raster_ms, frame);
 
     // Gather the visible pixels of each triangle that owns some, batched per material.
     GatherCounts gc;
+    if (profile) {
+        std::fill_n(s.block_helpers, kBlocksPerTile * kBlocksPerTile, 0u);
+        gc.block_helpers = s.block_helpers;
+    }
     const auto gather_start = Clock::now();
     const double flushed_before = s.shade_ms + s.write_ms;
     GatherBatch& batch = *s.batch;
     batch.count = 0;
     s.batch_material = -1;
+    s.batch_probe = -1;
     for (uint32_t k = 0; k < count; ++k) {
         if (!s.seen[k]) continue;
         const BinnedTriangle& bt = *bin[k];
         const Mesh& mesh = scene.meshes[scene.instances[bt.instance].mesh];
         const InstanceVertices& iv = vertices[bt.instance];
         const int material = mesh.material;
-        if (material != s.batch_material ||
+        const int probe = probe_of(bt.instance, material);
+        if (material != s.batch_material || probe != s.batch_probe ||
             batch.count + bounds_pixels_in_tile(bt.setup, region) > GatherBatch::kCapacity) {
             flush_batch(s, region, frame);
             s.batch_material = material;
+            s.batch_probe = probe;
         }
         GatherTriangle g;
         g.setup = &bt.setup;
@@ -491,12 +537,30 @@ void Renderer::Impl::tile_stage(int tile, Frame& frame) {
     }
     flush_batch(s, region, frame);
     // Flushes inside the loop are shading and writing time, timed there.
-    s.gather_ms += ms_since(gather_start) - (s.shade_ms + s.write_ms - flushed_before);
+    const double gather_ms = ms_since(gather_start) - (s.shade_ms + s.write_ms - flushed_before);
+    s.gather_ms += gather_ms;
     s.counters.helper_pixels += gc.helpers;
+    if (profile) {
+        // Gather time spread over the tile's visible pixels.
+        uint32_t visible = 0;
+        for (int p = 0; p < kTilePixels; ++p) visible += s.ids[p] != kNoTriangle;
+        const float ns = visible ? float(gather_ms * 1e6 / visible) : 0.0f;
+        for (int b = 0; b < kBlocksPerTile * kBlocksPerTile; ++b) {
+            const int bx = b % kBlocksPerTile, by = b / kBlocksPerTile;
+            if (bx * kBlockSize >= region.width || by * kBlockSize >= region.height) continue;
+            uint32_t owned = 0;
+            for (int p = 0; p < 64; ++p) owned += s.ids[b * 64 + p] != kNoTriangle;
+            BlockCost& cost = frame.profile.blocks[size_t((region.y0 >> 3) + by) * frame.profile.blocks_x + (region.x0 >> 3) + bx];
+            cost.helper += s.block_helpers[b];
+            cost.time_ns += ns * float(owned);
+        }
+        if (visible == 0) spread_over_tile(region, gather_ms, frame);
+    }
 
     // Where nothing was drawn: the flat ambient colour.
     auto w_start = Clock::now();
     const glm::vec3 background = lighting.ambient_radiance;
+    uint64_t background_pixels = 0;
     for (int ly = 0; ly < region.height; ++ly) {
         float* row = &frame.rgb[(size_t(region.y0 + ly) * settings.width + region.x0) * 3];
         for (int lx = 0; lx < region.width; ++lx)
@@ -504,9 +568,48 @@ void Renderer::Impl::tile_stage(int tile, Frame& frame) {
                 row[3 * lx + 0] = background.r;
                 row[3 * lx + 1] = background.g;
                 row[3 * lx + 2] = background.b;
+                ++background_pixels;
             }
     }
-    s.write_ms += ms_since(w_start);
+    s.counters.framebuffer_bytes += background_pixels * 3 * sizeof(float);
+    const double background_ms = ms_since(w_start);
+    s.write_ms += background_ms;
+    if (profile && background_pixels > 0) {
+        // The background pass's time, spread evenly over the pixels it wrote.
+        const float ns = float(background_ms * 1e6 / double(background_pixels));
+        for (int ly = 0; ly < region.height; ++ly)
+            for (int lx = 0; lx < region.width; ++lx)
+                if (s.ids[tile_pixel_index(lx, ly)] == kNoTriangle)
+                    frame.profile.blocks[size_t((region.y0 + ly) >> 3) * frame.profile.blocks_x + ((region.x0 + lx) >> 3)]
+                        .time_ns += ns;
+    }
+}
+
+void Renderer::Impl::profile_tile_raster(TileScratch& s, const TileRegion& region, double raster_ms,
+                                         Frame& frame) const {
+    // The tile's raster time spread over its blocks in proportion to the triangles whose
+    // bounds each block lies in (the unit of the rasterizer's block work).
+    uint64_t total = 0;
+    for (int b = 0; b < kBlocksPerTile * kBlocksPerTile; ++b) total += s.block_triangles[b];
+    const double ns_per_triangle = total ? raster_ms * 1e6 / double(total) : 0.0;
+    for (int b = 0; b < kBlocksPerTile * kBlocksPerTile; ++b) {
+        const int bx = b % kBlocksPerTile, by = b / kBlocksPerTile;
+        if (bx * kBlockSize >= region.width || by * kBlockSize >= region.height) continue;
+        BlockCost& cost = frame.profile.blocks[size_t((region.y0 >> 3) + by) * frame.profile.blocks_x + (region.x0 >> 3) + bx];
+        cost.triangles += s.block_triangles[b];
+        cost.covered += s.block_covered[b];
+        cost.time_ns += float(ns_per_triangle * s.block_triangles[b]);
+    }
+    if (total == 0) spread_over_tile(region, raster_ms, frame);
+}
+
+void Renderer::Impl::spread_over_tile(const TileRegion& region, double ms, Frame& frame) const {
+    // Work with no pixel or triangle to charge (clearing an empty tile): evenly over its blocks.
+    const int bw = (region.width + kBlockSize - 1) / kBlockSize, bh = (region.height + kBlockSize - 1) / kBlockSize;
+    const float ns = float(ms * 1e6 / double(bw * bh));
+    for (int by = 0; by < bh; ++by)
+        for (int bx = 0; bx < bw; ++bx)
+            frame.profile.blocks[size_t((region.y0 >> 3) + by) * frame.profile.blocks_x + (region.x0 >> 3) + bx].time_ns += ns;
 }
 
 void Renderer::Impl::flush_batch(TileScratch& s, const TileRegion& region, Frame& frame) {
@@ -516,15 +619,27 @@ void Renderer::Impl::flush_batch(TileScratch& s, const TileRegion& region, Frame
         b.count = 0;
         return;
     }
-    auto start = Clock::now();
+    const bool simd = settings.kernels == KernelPath::Simd;
+    const bool profile = settings.profile;
+    const auto start = Clock::now();
+    auto lap = start;
+    auto split = [&lap](double& into) {  // profiled frames: time since the last split
+        const auto now = Clock::now();
+        into += std::chrono::duration<double, std::milli>(now - lap).count();
+        lap = now;
+    };
     TileScratch::Shade& sh = *s.shade;
+    TileScratch::Extra& ex = *s.extra;
     const Material& mat = scene.materials[s.batch_material];
     std::fill_n(sh.br, n, mat.base_color_factor.r);
     std::fill_n(sh.bg, n, mat.base_color_factor.g);
     std::fill_n(sh.bb, n, mat.base_color_factor.b);
-    if (mat.base_color.texture >= 0)
+    if (mat.base_color.texture >= 0) {
         sample_texture_batch(scene.textures[mat.base_color.texture], mat.base_color, n, b.u, b.v, b.dudx, b.dvdx,
                              b.dudy, b.dvdy, sh.br, sh.bg, sh.bb);
+        s.counters.texel_fetches += uint64_t(n) * (mat.base_color.nearest ? 1 : 8);  // trilinear: 2 x 4
+    }
+    if (profile) split(s.texture_ms);
     ShadeInputs in;
     in.count = n;
     in.u = b.u, in.v = b.v;
@@ -533,23 +648,76 @@ void Renderer::Impl::flush_batch(TileScratch& s, const TileRegion& region, Frame
     in.vx = b.vx, in.vy = b.vy, in.vz = b.vz;
     in.br = sh.br, in.bg = sh.bg, in.bb = sh.bb;
     ShadeOutputs out{sh.r, sh.g, sh.b, sh.mask};
-    const bool simd = settings.kernels == KernelPath::Simd;
+    const int probe = s.batch_probe;
+    if (probe >= 0) {
+        out.cr = ex.cr, out.cg = ex.cg, out.cb = ex.cb;
+        out.roughness = ex.roughness, out.specular = ex.specular;
+    }
+    const AnalyticLighting& light = probe >= 0 ? direct_lighting : lighting;
     if (mat.wet) {
+        const WetParams& params = mat.wet_params;
+        const WetFrame& wf = wet_frames[s.batch_material];
+        if (profile) {
+            // The mask's two noise stages timed apart, then the BRDF from the given M.
+            if (simd) {
+                mask_D_batch(params, b.u, b.v, ex.D, n);
+                split(s.mask_noise_ms);
+                mask_threshold_batch(params, wf, b.px, b.py, b.pz, ex.w, n);
+            } else {
+                for (uint32_t k = 0; k < n; ++k) ex.D[k] = mask_D(params, glm::vec2(b.u[k], b.v[k]));
+                split(s.mask_noise_ms);
+                for (uint32_t k = 0; k < n; ++k) {
+                    const glm::vec3 p(b.px[k], b.py[k], b.pz[k]);
+                    ex.w[k] = mask_threshold(wf.time, moving_term(params, wf, p), static_term(params, p));
+                }
+            }
+            for (uint32_t k = 0; k < n; ++k) ex.M[k] = mask_M(ex.D[k], ex.w[k]);
+            split(s.threshold_noise_ms);
+            in.mask = ex.M;
+        }
         if (simd)
-            shade_wet_batch_simd(mat.wet_params, wet_frames[s.batch_material], lighting, in, out);
+            shade_wet_batch_simd(params, wf, light, in, out);
         else
-            shade_wet_batch(mat.wet_params, wet_frames[s.batch_material], lighting, in, out);
+            shade_wet_batch(params, wf, light, in, out);
         s.counters.wet_material_pixels += n;
+        s.counters.noise_evaluations += uint64_t(n) * uint64_t(params.mask_octaves + 2);
         for (uint32_t k = 0; k < n; ++k) s.counters.wet_pixels += sh.mask[k] > 0.0f;
     } else {
         DryParams dry{mat.roughness, mat.specular, 1.0f, 1.0f};
         if (simd)
-            shade_dry_batch_simd(dry, lighting, in, out);
+            shade_dry_batch_simd(dry, light, in, out);
         else
-            shade_dry_batch(dry, lighting, in, out);
+            shade_dry_batch(dry, light, in, out);
+    }
+    if (profile) split(s.brdf_ms);
+    if (probe >= 0) {
+        // World positions back from the view vectors (v = camera - p).
+        for (uint32_t k = 0; k < n; ++k) {
+            ex.wx[k] = camera_position.x - b.vx[k];
+            ex.wy[k] = camera_position.y - b.vy[k];
+            ex.wz[k] = camera_position.z - b.vz[k];
+        }
+        ProbeInputs pin;
+        pin.count = n;
+        pin.wx = ex.wx, pin.wy = ex.wy, pin.wz = ex.wz;
+        pin.nx = b.nx, pin.ny = b.ny, pin.nz = b.nz;
+        pin.vx = b.vx, pin.vy = b.vy, pin.vz = b.vz;
+        pin.cr = ex.cr, pin.cg = ex.cg, pin.cb = ex.cb;
+        pin.roughness = ex.roughness, pin.specular = ex.specular;
+        pin.k_d = mat.wet ? mat.wet_params.k_d : 1.0f;
+        pin.k_s = mat.wet ? mat.wet_params.k_s : 1.0f;
+        if (simd)
+            probe_lighting_batch_simd(probes[probe], pin, sh.r, sh.g, sh.b);
+        else
+            probe_lighting_batch(probes[probe], pin, sh.r, sh.g, sh.b);
+        s.counters.probe_pixels += n;
+        // Trilinear cube sample (8 texels) plus the split-sum table's bilinear lookup (4).
+        s.counters.texel_fetches += uint64_t(n) * (probes[probe].env_brdf == EnvBrdfMode::SplitSum ? 12 : 8);
+        if (profile) split(s.probe_ms);
     }
     s.counters.shaded_pixels += n;
-    s.shade_ms += ms_since(start);
+    const double shade_ms = ms_since(start);
+    s.shade_ms += shade_ms;
 
     auto w_start = Clock::now();
     const bool wetmask = settings.mode == ShadingMode::WetMask;
@@ -569,7 +737,22 @@ void Renderer::Impl::flush_batch(TileScratch& s, const TileRegion& region, Frame
             px[2] = sh.b[k];
         }
     }
-    s.write_ms += ms_since(w_start);
+    s.counters.framebuffer_bytes += uint64_t(n) * 3 * sizeof(float);
+    const double write_ms = ms_since(w_start);
+    s.write_ms += write_ms;
+    if (profile) {
+        // The batch's shading and writing time, split evenly over its pixels.
+        const float ns = float((shade_ms + write_ms) * 1e6 / double(n));
+        for (uint32_t k = 0; k < n; ++k) {
+            const uint32_t p = b.pixel[k];
+            const int block = int(p >> 6);
+            BlockCost& cost = frame.profile.blocks[size_t((region.y0 >> 3) + block / kBlocksPerTile) * frame.profile.blocks_x +
+                                                   (region.x0 >> 3) + block % kBlocksPerTile];
+            cost.time_ns += ns;
+            ++cost.shaded;
+            cost.wet += mat.wet && sh.mask[k] > 0.0f;
+        }
+    }
     b.count = 0;
 }
 
@@ -598,6 +781,14 @@ void Renderer::render(const RenderSettings& settings, Frame& frame) {
     for (TileScratch& s : im.scratch) {
         s.counters = FrameCounters{};
         s.raster_ms = s.gather_ms = s.shade_ms = s.write_ms = 0;
+        s.texture_ms = s.mask_noise_ms = s.threshold_noise_ms = s.brdf_ms = s.probe_ms = 0;
+    }
+    FrameProfile& prof = frame.profile;
+    prof = FrameProfile{};
+    if (settings.profile) {
+        prof.blocks_x = (settings.width + kBlockSize - 1) / kBlockSize;
+        prof.blocks_y = (settings.height + kBlockSize - 1) / kBlockSize;
+        prof.blocks.assign(size_t(prof.blocks_x) * prof.blocks_y, BlockCost{});
     }
     FrameTimings& tm = frame.timings;
     tm = FrameTimings{};
@@ -630,6 +821,10 @@ void Renderer::render(const RenderSettings& settings, Frame& frame) {
         total.helper_pixels += c.helper_pixels;
         total.wet_material_pixels += c.wet_material_pixels;
         total.wet_pixels += c.wet_pixels;
+        total.probe_pixels += c.probe_pixels;
+        total.noise_evaluations += c.noise_evaluations;
+        total.texel_fetches += c.texel_fetches;
+        total.framebuffer_bytes += c.framebuffer_bytes;
     };
     for (const Chunk& c : im.chunks) {
         add(c.counters);
@@ -641,6 +836,11 @@ void Renderer::render(const RenderSettings& settings, Frame& frame) {
         tm.gather_thread_ms += s.gather_ms;
         tm.shade_thread_ms += s.shade_ms;
         tm.write_thread_ms += s.write_ms;
+        prof.texture_ms += s.texture_ms;
+        prof.mask_noise_ms += s.mask_noise_ms;
+        prof.threshold_noise_ms += s.threshold_noise_ms;
+        prof.brdf_ms += s.brdf_ms;
+        prof.probe_ms += s.probe_ms;
     }
     frame.counters = total;
     tm.total_ms = ms_since(frame_start);

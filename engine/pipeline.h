@@ -62,6 +62,8 @@ struct FrameCounters {
     uint64_t noise_evaluations = 0;   // 3D Perlin evaluations: (O + 2) per wet-material pixel
     uint64_t texel_fetches = 0;       // texels read: 4 per bilinear sample, 8 per trilinear
     uint64_t framebuffer_bytes = 0;   // bytes written to the linear float RGB framebuffer
+
+    bool operator==(const FrameCounters&) const = default;
 };
 
 // Wall time of each stage of one frame, in milliseconds. The front-end stages are timed as a

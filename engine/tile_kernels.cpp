@@ -61,6 +61,7 @@ void RasterTriangle(const SetupTriangle& tri, uint32_t id, const TileRegion& til
         for (int bx = lb.lx0 >> 3; bx <= lb.lx1 >> 3; ++bx) {
             const int X0 = tile.x0 + bx * kBlockSize, Y0 = tile.y0 + by * kBlockSize;
             ++counts.blocks;
+            if (counts.block_triangles) ++counts.block_triangles[by * kBlocksPerTile + bx];
             // Per edge: reject, accept, or evaluate per pixel in int32 (exact: the edge crosses the
             // block, so its values span less than 14 steps).
             int64_t e0[3];
@@ -107,6 +108,7 @@ void RasterTriangle(const SetupTriangle& tri, uint32_t id, const TileRegion& til
                 const size_t covered = hn::CountTrue(di, m);
                 if (covered == 0) continue;
                 counts.covered += covered;
+                if (counts.block_covered) counts.block_covered[by * kBlocksPerTile + bx] += uint32_t(covered);
                 const auto fx = hn::ConvertTo(df, hn::Add(ox, col)), fy = hn::ConvertTo(df, hn::Add(oy, row));
                 const auto z = hn::Add(hn::Add(z0, hn::Mul(zdx, fx)), hn::Mul(zdy, fy));
                 const auto old = hn::LoadU(df, dblock + j);
@@ -207,6 +209,7 @@ void GatherTriangle(const wc::GatherTriangle& g, uint32_t id, const TileRegion& 
             const int n = std::popcount(visible);
             counts.shaded += n;
             counts.helpers += 4 * detail::quads_touched(visible) - n;
+            if (counts.block_helpers) counts.block_helpers[by * kBlocksPerTile + bx] += uint32_t(4 * detail::quads_touched(visible) - n);
         }
 }
 

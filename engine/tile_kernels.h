@@ -27,6 +27,10 @@ inline constexpr uint32_t kNoTriangle = 0xffffffffu;
 struct RasterCounts {
     uint64_t blocks = 0;   // 8x8 blocks whose coverage was evaluated
     uint64_t covered = 0;  // fragments inside the triangle (before the depth test)
+    // Optional per-block tallies (the profiler's), indexed by * kBlocksPerTile + bx: blocks of
+    // the triangle's bounds evaluated, and fragments covered.
+    uint32_t* block_triangles = nullptr;
+    uint32_t* block_covered = nullptr;
 };
 
 // Rasterizes one triangle into the tile: every covered pixel with z < depth and z >= -1 takes
@@ -65,6 +69,7 @@ struct GatherBatch {
 struct GatherCounts {
     uint64_t shaded = 0;   // visible pixels appended
     uint64_t helpers = 0;  // 2x2 quad lanes the triangle touches but does not own
+    uint32_t* block_helpers = nullptr;  // optional per-block tally (by * kBlocksPerTile + bx)
 };
 
 // Appends the pixels of the tile whose id is `id` and that lie in the triangle's bounds to the

@@ -56,11 +56,13 @@ void raster_triangle_reference(const SetupTriangle& tri, uint32_t id, const Tile
         for (int bx = lb.lx0 >> 3; bx <= lb.lx1 >> 3; ++bx) {
             uint64_t mask = block_coverage(tri, tile.x0 + bx * kBlockSize, tile.y0 + by * kBlockSize);
             ++counts.blocks;
+            if (counts.block_triangles) ++counts.block_triangles[by * kBlocksPerTile + bx];
             for (; mask; mask &= mask - 1) {
                 int bit = std::countr_zero(mask);
                 int lx = bx * kBlockSize + (bit & 7), ly = by * kBlockSize + (bit >> 3);
                 if (lx >= tile.width || ly >= tile.height) continue;
                 ++counts.covered;
+                if (counts.block_covered) ++counts.block_covered[by * kBlocksPerTile + bx];
                 float z = triangle_depth(tri, tile.x0 + lx, tile.y0 + ly);
                 int p = tile_pixel_index(lx, ly);
                 if (z < depth[p] && z >= -1.0f) {
@@ -112,6 +114,7 @@ void gather_triangle_reference(const GatherTriangle& g, uint32_t id, const TileR
             int n = std::popcount(visible);
             counts.shaded += n;
             counts.helpers += 4 * quads_touched(visible) - n;
+            if (counts.block_helpers) counts.block_helpers[by * kBlocksPerTile + bx] += uint32_t(4 * quads_touched(visible) - n);
         }
 }
 

@@ -139,3 +139,50 @@ TEST_CASE("a camera inside the scene clips at the near plane without NaN", "[ren
     REQUIRE(frame.counters.shaded_pixels > 256 * 144 / 2);
     for (float v : frame.rgb) REQUIRE(std::isfinite(v));
 }
+
+TEST_CASE("a profiled frame has the unprofiled bits and its blocks add up to the frame", "[render][profile]") {
+    wc::Scene scene = wc::load_gltf(wc::test::shared_path("bench/drape.gltf"));
+    for (wc::KernelPath kernels : {wc::KernelPath::Simd, wc::KernelPath::Reference}) {
+        wc::Renderer renderer(scene);
+        wc::RenderSettings settings;
+        settings.width = 333;
+        settings.height = 201;
+        settings.threads = 2;
+        settings.kernels = kernels;
+        wc::Frame plain, profiled;
+        renderer.render(settings, plain);
+        settings.profile = true;
+        renderer.render(settings, profiled);
+        REQUIRE(plain.profile.blocks.empty());
+        REQUIRE(std::memcmp(plain.rgb.data(), profiled.rgb.data(), plain.rgb.size() * sizeof(float)) == 0);
+        const wc::FrameProfile& p = profiled.profile;
+        REQUIRE(p.blocks_x == 42);
+        REQUIRE(p.blocks_y == 26);
+        REQUIRE(p.blocks.size() == size_t(42 * 26));
+        uint64_t covered = 0, shaded = 0, helper = 0, wet = 0;
+        double time_ms = 0.0;
+        for (const wc::BlockCost& b : p.blocks) {
+            covered += b.covered, shaded += b.shaded, helper += b.helper, wet += b.wet;
+            time_ms += b.time_ns * 1e-6;
+            REQUIRE(b.shaded <= 64);
+        }
+        const wc::FrameCounters& c = profiled.counters;
+        REQUIRE(covered == c.covered_pixels);
+        REQUIRE(shaded == c.shaded_pixels);
+        REQUIRE(helper == c.helper_pixels);
+        REQUIRE(wet == c.wet_pixels);
+        REQUIRE(c == plain.counters);
+        // Every timed part of the tile stage lands in some block.
+        const wc::FrameTimings& t = profiled.timings;
+        const double tile_ms = t.raster_thread_ms + t.gather_thread_ms + t.shade_thread_ms + t.write_thread_ms;
+        REQUIRE(time_ms == Approx(tile_ms).epsilon(0.01));
+        const double parts = p.texture_ms + p.mask_noise_ms + p.threshold_noise_ms + p.brdf_ms + p.probe_ms;
+        REQUIRE(parts <= t.shade_thread_ms * 1.0001);
+        REQUIRE(p.mask_noise_ms > 0.0);
+        REQUIRE(p.threshold_noise_ms > 0.0);
+        // Deterministic counters of the frame: (O + 2) noise evaluations per wet-material pixel,
+        // every pixel written once as float RGB.
+        REQUIRE(c.noise_evaluations == c.wet_material_pixels * 4);
+        REQUIRE(c.framebuffer_bytes == uint64_t(333) * 201 * 12);
+    }
+}
