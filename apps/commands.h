@@ -78,4 +78,19 @@ void add_compare_command(CLI::App& app, CompareOptions& options);
 int run_reference(const ReferenceOptions& options);
 int run_compare(const CompareOptions& options);
 
+// wetcloth profile (apps/profile_command.cpp): per-stage costs, counters, a cost heatmap and
+// the device budget verdicts (engine/profile.h).
+struct ProfileOptions {
+    SceneOptions scene;
+    std::optional<double> time;
+    std::vector<std::string> devices;  // device JSON files; empty: every file in devices/
+    std::string out = "profile";
+    int frames = 5;
+    std::string heatmap = "time";
+    std::optional<double> core_factor, host_ghz;
+    CLI::App* command = nullptr;  // set by add_profile_command
+};
+void add_profile_command(CLI::App& app, ProfileOptions& options);
+int run_profile(const ProfileOptions& options);
+
 }  // namespace wc::app

@@ -72,6 +72,8 @@ int main(int argc, char** argv) {
     wc::app::add_reference_command(app, reference_opts);
     wc::app::CompareOptions compare_opts;
     wc::app::add_compare_command(app, compare_opts);
+    wc::app::ProfileOptions profile_opts;
+    wc::app::add_profile_command(app, profile_opts);
 
     // CLI11 reports an unknown command word only as "a subcommand is required": name it.
     if (argc > 1 && argv[1][0] != '-') {
@@ -101,6 +103,7 @@ int main(int argc, char** argv) {
         if (*bench_noise) return wc::run_bench_noise(noise_points, stdout);
         if (*reference_opts.command) return wc::app::run_reference(reference_opts);
         if (*compare_opts.command) return wc::app::run_compare(compare_opts);
+        if (*profile_opts.command) return wc::app::run_profile(profile_opts);
     } catch (const wc::Error& e) {
         print_error(e.what());
         return 1;

@@ -1,0 +1,156 @@
+// wetcloth profile: per-stage costs of a frame, its counters, a cost heatmap and the device
+// budget verdicts (engine/profile.h has the model).
+#include "apps/commands.h"
+
+#include "engine/error.h"
+#include "engine/pipeline.h"
+#include "engine/profile.h"
+#include "engine/raster.h"
+#include "engine/scene.h"
+#include "material/noise_simd.h"
+
+#include <CLI/CLI.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+
+#ifndef WETCLOTH_DEVICES_DIR
+#define WETCLOTH_DEVICES_DIR "devices"
+#endif
+
+namespace wc::app {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr double kDefaultHostGhz = 3.6;  // ../shared/spec/platform-notes.md: a dependent-add chain
+
+void parse_profile_size(const std::string& text, int& width, int& height) {
+    int w = 0, h = 0;
+    char x = 0, extra = 0;
+    if (std::sscanf(text.c_str(), "%d%c%d%c", &w, &x, &h, &extra) != 3 || (x != 'x' && x != 'X'))
+        fail("--size " + text + ": expected WxH, e.g. 1280x720");
+    if (w < 1 || h < 1 || w > kMaxImageSide || h > kMaxImageSide)
+        fail("--size " + text + ": each side must be 1.." + std::to_string(kMaxImageSide));
+    width = w;
+    height = h;
+}
+
+// The scene and settings the scene options name (as the other commands read them).
+Scene load_profile_scene(const SceneOptions& o, RenderSettings& settings) {
+    parse_profile_size(o.size, settings.width, settings.height);
+    if (o.threads < 0) fail("--threads must be >= 0");
+    settings.threads = o.threads;
+    if (!parse_shading_mode(o.mode, settings.mode)) fail("--mode " + o.mode + ": expected analytic or wetmask");
+    if (settings.mode == ShadingMode::Probe)
+        fail("--mode probe: the profile does not set up probes yet (use analytic or wetmask)");
+    if (!parse_kernel_path(o.kernels, settings.kernels))
+        fail("--kernels " + o.kernels + ": expected simd or reference");
+    if (o.grid && !o.path.empty()) fail("--grid applies to the built-in scene only, not to " + o.path);
+    Scene scene = o.path.empty() ? make_default_scene(o.grid.value_or(kDefaultClothQuads)) : load_gltf(o.path);
+    make_materials_wet(scene, o.wet);
+    apply_wet_overrides(scene, o.set);
+    settings.time = scene.time.value_or(0.3);
+    return scene;
+}
+
+}  // namespace
+
+void add_profile_command(CLI::App& app, ProfileOptions& o) {
+    CLI::App* cmd = app.add_subcommand(
+        "profile", "Per-stage costs of a frame, its counters, a cost heatmap, and a verdict per device budget");
+    add_scene_options(*cmd, o.scene);
+    cmd->add_option("--time", o.time, "Wet animation time t (default: the scene's, else 0.3)");
+    cmd->add_option("--device", o.devices,
+                    "Device profile (JSON) to judge against; repeatable (default: every file in " +
+                        std::string(WETCLOTH_DEVICES_DIR) + ")");
+    cmd->add_option("--out", o.out, "Folder for report.json, heatmap.png and blocks.csv")->capture_default_str();
+    cmd->add_option("--frames", o.frames, "Profiled frames (their median is reported), after one warm-up")
+        ->capture_default_str();
+    cmd->add_option("--heatmap", o.heatmap, "What heatmap.png shows: time|covered|shaded|helper|triangles|wet")
+        ->capture_default_str();
+    cmd->add_option("--core-factor", o.core_factor,
+                    "Device cycles per host cycle of the same work, for every device (default: each file's)");
+    cmd->add_option("--host-ghz", o.host_ghz,
+                    "Host clock for the cycle conversion (default: host.json's clock_ghz, else 3.6)");
+    o.command = cmd;
+}
+
+int run_profile(const ProfileOptions& o) {
+    if (o.frames < 1 || o.frames > 1000) fail("--frames " + std::to_string(o.frames) + ": must be 1..1000");
+    if (o.time && (!std::isfinite(*o.time) || *o.time < 0.0)) fail("--time: time must be a finite number >= 0");
+    HeatmapField field;
+    if (!parse_heatmap_field(o.heatmap, field))
+        fail("--heatmap " + o.heatmap + ": expected time, covered, shaded, helper, triangles or wet");
+    if (o.core_factor && !(std::isfinite(*o.core_factor) && *o.core_factor > 0.0 && *o.core_factor <= 1000.0))
+        fail("--core-factor: must be a finite number > 0 and <= 1000");
+    if (o.host_ghz && !(std::isfinite(*o.host_ghz) && *o.host_ghz > 0.0 && *o.host_ghz <= 10.0))
+        fail("--host-ghz: must be a finite number > 0 and <= 10");
+    if (o.out.empty()) fail("--out: the folder name is empty");
+
+    // Every device file is read before any frame is drawn: a bad one fails fast.
+    std::vector<std::string> files = o.devices.empty() ? device_files_in(WETCLOTH_DEVICES_DIR) : o.devices;
+    std::vector<DeviceProfile> devices;
+    for (const std::string& f : files) {
+        devices.push_back(load_device_profile(f));
+        if (o.core_factor) devices.back().core_factor = *o.core_factor;
+    }
+    double host_ghz = kDefaultHostGhz;
+    if (o.host_ghz) {
+        host_ghz = *o.host_ghz;
+    } else {
+        fs::path host_file = fs::path(WETCLOTH_DEVICES_DIR) / "host.json";
+        std::error_code ec;
+        if (fs::is_regular_file(host_file, ec)) host_ghz = load_device_profile(host_file.string()).clock_ghz;
+    }
+
+    RenderSettings settings;
+    Scene scene = load_profile_scene(o.scene, settings);
+    if (o.time) settings.time = *o.time;
+
+    std::error_code ec;
+    fs::create_directories(o.out, ec);
+    if (ec || !fs::is_directory(o.out)) fail(o.out + ": cannot create the output folder" + (ec ? " (" + ec.message() + ")" : ""));
+    const std::string report_path = (fs::path(o.out) / "report.json").string();
+    const std::string heatmap_path = (fs::path(o.out) / "heatmap.png").string();
+    const std::string csv_path = (fs::path(o.out) / "blocks.csv").string();
+
+    // The requested frame: its stages, counters and heatmap.
+    ProfileRequest request;
+    request.settings = settings;
+    request.frames = o.frames;
+    request.warmup = 1;
+    ProfileResult run = profile_scene(scene, request);
+    const int host_cores = host_core_count();
+    const HostInfo host = describe_host(host_ghz);
+
+    // Each device: its threads (up to the host's cores), its SIMD width, its size.
+    std::vector<DeviceVerdict> verdicts;
+    for (const DeviceProfile& d : devices) {
+        ProfileRequest dr = request;
+        dr.settings.threads = std::min(d.cores, host_cores);
+        if (d.width > 0) {
+            dr.settings.width = d.width;
+            dr.settings.height = d.height;
+        }
+        dr.simd_bits = d.simd_bits;
+        const SimdTarget target = best_simd_target_up_to(d.simd_bits);
+        const bool same = dr.settings.width == run.width && dr.settings.height == run.height &&
+                          dr.settings.threads == run.threads && run.simd_target == target.name;
+        verdicts.push_back(judge_device(d, same ? run : profile_scene(scene, dr), host_ghz, host_cores));
+    }
+
+    write_heatmap_png(heatmap_path, make_heatmap(run.profile, run.width, run.height, field));
+    write_blocks_csv(csv_path, run.profile);
+    write_text_file(report_path, report_json(run, host, verdicts, heatmap_field_name(field)));
+    std::string text = format_report(run, host, verdicts);
+    std::fwrite(text.data(), 1, text.size(), stdout);
+    std::printf("\nwrote %s, %s (%s per 8x8 block), %s\n", report_path.c_str(), heatmap_path.c_str(),
+                heatmap_field_name(field), csv_path.c_str());
+    return 0;
+}
+
+}  // namespace wc::app
