@@ -70,6 +70,7 @@ void validate_settings(const RenderSettings& s) {
              std::to_string(kMaxImageSide) + "x" + std::to_string(kMaxImageSide));
     if (!std::isfinite(s.time) || s.time < 0.0) fail("time must be a finite number >= 0");
     if (s.threads < 0) fail("threads must be >= 0 (0: all cores)");
+    if (s.wet_shading_rate != 1 && s.wet_shading_rate != 2) fail("wet shading rate must be 1 or 2");
 }
 
 void make_materials_wet(Scene& scene, const std::vector<std::string>& names) {
@@ -168,9 +169,17 @@ struct TileScratch {
         alignas(64) float cr[kSize], cg[kSize], cb[kSize], roughness[kSize], specular[kSize];
         alignas(64) float wx[kSize], wy[kSize], wz[kSize];
         alignas(64) float D[kSize], w[kSize], M[kSize];
+        // Quad shading rate: the quads' first pixels (their mask inputs) and each pixel's quad.
+        alignas(64) float qu[kSize], qv[kSize], qpx[kSize], qpy[kSize], qpz[kSize];
+        alignas(64) float qdudx[kSize], qdvdx[kSize], qdudy[kSize], qdvdy[kSize], qM[kSize];
+        uint16_t quad_of[kSize];
     };
     std::unique_ptr<Extra> extra = std::make_unique<Extra>();
     int batch_probe = -1;
+    // Quad shading rate: per tile quad, the batch stamp that last saw it and its entry.
+    uint32_t quad_stamp[kTilePixels / 4] = {};
+    uint16_t quad_entry[kTilePixels / 4] = {};
+    uint32_t stamp = 0;
     // Profiling (RenderSettings::profile): per-block tallies of the current tile.
     uint32_t block_triangles[kBlocksPerTile * kBlocksPerTile];
     uint32_t block_covered[kBlocksPerTile * kBlocksPerTile];
@@ -529,7 +538,8 @@ void Renderer::Impl::tile_stage(int tile, Frame& frame) {
             }
         }
         g.camera[0] = camera_position.x, g.camera[1] = camera_position.y, g.camera[2] = camera_position.z;
-        g.derivatives = scene.materials[material].base_color.texture >= 0;
+        g.derivatives = scene.materials[material].base_color.texture >= 0 ||
+                        (settings.quality.mask_filter && scene.materials[material].wet);
         if (simd)
             gather_triangle(g, k, region, s.ids, batch, gc);
         else
@@ -574,6 +584,7 @@ void Renderer::Impl::tile_stage(int tile, Frame& frame) {
     s.counters.framebuffer_bytes += background_pixels * 3 * sizeof(float);
     const double background_ms = ms_since(w_start);
     s.write_ms += background_ms;
+    if (profile && background_pixels == 0) spread_over_tile(region, background_ms, frame);
     if (profile && background_pixels > 0) {
         // The background pass's time, spread evenly over the pixels it wrote.
         const float ns = float(background_ms * 1e6 / double(background_pixels));
@@ -654,10 +665,73 @@ void Renderer::Impl::flush_batch(TileScratch& s, const TileRegion& region, Frame
         out.roughness = ex.roughness, out.specular = ex.specular;
     }
     const AnalyticLighting& light = probe >= 0 ? direct_lighting : lighting;
+    in.quality = settings.quality;
+    const bool filter = settings.quality.mask_filter && mat.wet;
+    if (filter) in.dudx = b.dudx, in.dvdx = b.dvdx, in.dudy = b.dudy, in.dvdy = b.dvdy;
     if (mat.wet) {
         const WetParams& params = mat.wet_params;
         const WetFrame& wf = wet_frames[s.batch_material];
-        if (profile) {
+        const uint64_t noise_per_point = uint64_t(params.mask_octaves) * (filter ? 3 : 1) + 2;
+        if (settings.wet_shading_rate == 2) {
+            // The mask once per 2x2 quad: gather each quad's first pixel, evaluate there, share.
+            const uint32_t stamp = ++s.stamp;
+            uint32_t quads = 0;
+            for (uint32_t k = 0; k < n; ++k) {
+                const uint32_t p = b.pixel[k];
+                const int block = int(p >> 6), lx = (block % kBlocksPerTile) * kBlockSize + int(p & 7),
+                          ly = (block / kBlocksPerTile) * kBlockSize + int((p >> 3) & 7);
+                const int q = (ly >> 1) * (kTileSize / 2) + (lx >> 1);
+                if (s.quad_stamp[q] != stamp) {
+                    s.quad_stamp[q] = stamp;
+                    s.quad_entry[q] = uint16_t(quads);
+                    ex.qu[quads] = b.u[k], ex.qv[quads] = b.v[k];
+                    ex.qpx[quads] = b.px[k], ex.qpy[quads] = b.py[k], ex.qpz[quads] = b.pz[k];
+                    if (filter) {
+                        ex.qdudx[quads] = b.dudx[k], ex.qdvdx[quads] = b.dvdx[k];
+                        ex.qdudy[quads] = b.dudy[k], ex.qdvdy[quads] = b.dvdy[k];
+                    }
+                    ++quads;
+                }
+                ex.quad_of[k] = s.quad_entry[q];
+            }
+            const auto mask_start = Clock::now();
+            if (filter && simd)
+                mask_M_filtered_batch(params, wf, ex.qu, ex.qv, ex.qdudx, ex.qdvdx, ex.qdudy, ex.qdvdy, ex.qpx,
+                                      ex.qpy, ex.qpz, ex.qM, quads);
+            else if (simd)
+                mask_M_batch(params, wf, ex.qu, ex.qv, ex.qpx, ex.qpy, ex.qpz, ex.qM, quads);
+            else
+                for (uint32_t k = 0; k < quads; ++k) {
+                    const glm::vec3 p(ex.qpx[k], ex.qpy[k], ex.qpz[k]);
+                    const glm::vec2 uv(ex.qu[k], ex.qv[k]);
+                    const float w = mask_threshold(wf.time, moving_term(params, wf, p), static_term(params, p));
+                    ex.qM[k] = filter ? mask_M_filtered(params, uv, glm::vec2(ex.qdudx[k], ex.qdvdx[k]),
+                                                        glm::vec2(ex.qdudy[k], ex.qdvdy[k]), w)
+                                      : mask_M(mask_D(params, uv), w);
+                }
+            for (uint32_t k = 0; k < n; ++k) ex.M[k] = ex.qM[ex.quad_of[k]];
+            in.mask = ex.M;
+            if (profile) {
+                // One fused mask kernel here: charged to the mask noise stage.
+                s.mask_noise_ms += ms_since(mask_start);
+                lap = Clock::now();
+            }
+            s.counters.noise_evaluations += uint64_t(quads) * noise_per_point;
+        } else if (profile && filter) {
+            // The filtered mask is one fused kernel (three D evaluations and the threshold):
+            // charged to the mask noise stage.
+            if (simd)
+                mask_M_filtered_batch(params, wf, b.u, b.v, b.dudx, b.dvdx, b.dudy, b.dvdy, b.px, b.py, b.pz, ex.M, n);
+            else
+                for (uint32_t k = 0; k < n; ++k) {
+                    const glm::vec3 p(b.px[k], b.py[k], b.pz[k]);
+                    const float w = mask_threshold(wf.time, moving_term(params, wf, p), static_term(params, p));
+                    ex.M[k] = mask_M_filtered(params, glm::vec2(b.u[k], b.v[k]), glm::vec2(b.dudx[k], b.dvdx[k]),
+                                              glm::vec2(b.dudy[k], b.dvdy[k]), w);
+                }
+            split(s.mask_noise_ms);
+            in.mask = ex.M;
+        } else if (profile) {
             // The mask's two noise stages timed apart, then the BRDF from the given M.
             if (simd) {
                 mask_D_batch(params, b.u, b.v, ex.D, n);
@@ -680,7 +754,7 @@ void Renderer::Impl::flush_batch(TileScratch& s, const TileRegion& region, Frame
         else
             shade_wet_batch(params, wf, light, in, out);
         s.counters.wet_material_pixels += n;
-        s.counters.noise_evaluations += uint64_t(n) * uint64_t(params.mask_octaves + 2);
+        if (settings.wet_shading_rate == 1) s.counters.noise_evaluations += uint64_t(n) * noise_per_point;
         for (uint32_t k = 0; k < n; ++k) s.counters.wet_pixels += sh.mask[k] > 0.0f;
     } else {
         DryParams dry{mat.roughness, mat.specular, 1.0f, 1.0f};

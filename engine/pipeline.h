@@ -40,6 +40,12 @@ struct RenderSettings {
     // a profiled frame runs unfused kernels: slightly slower, same image.
     bool profile = false;
     EnvBrdfMode env_brdf = EnvBrdfMode::SplitSum;  // probe mode's environment BRDF
+    // Quality options (README "Quality options"), each measured by perf/sweep.py: fast
+    // Smith-GGX, the print edge filtered over the pixel footprint (material/shade.h), and the
+    // shading rate of the wet terms: 1 evaluates the mask per pixel, 2 once per 2x2 quad of a
+    // batch (the first pixel of the quad that the batch holds), shared by the quad's pixels.
+    ShadeQuality quality;
+    int wet_shading_rate = 1;
 };
 
 // Deterministic work counters of one frame (identical for any thread count).
