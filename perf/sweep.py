@@ -186,7 +186,8 @@ def main():
     print("\nconfiguration means over t = %s (%s, reference %dx%d spp):" % (args.times, args.size, args.spp, args.spp))
     for scene_name, _ in scenes:
         labels, points = [], []
-        ref_ms = sum(r["ref_ms"] for r in rows if r["scene"] == scene_name) / len(times)
+        ref_by_t = {r["t"]: r["ref_ms"] for r in rows if r["scene"] == scene_name}
+        ref_ms = sum(ref_by_t.values()) / len(ref_by_t)
         for config_name, _ in configs:
             rs = [r for r in rows if r["scene"] == scene_name and r["config"] == config_name]
             ms = sum(r["median_ms"] for r in rs) / len(rs)
