@@ -21,6 +21,11 @@ struct SceneOptions {
     std::optional<int> grid;       // built-in scene's cloth quads per side
     std::vector<std::string> set;  // NAME=VALUE wet overrides
     std::vector<std::string> wet;  // material names to make wet ("all")
+    // Probe mode (--mode probe): the bake's environment (empty: the procedural sky), its face
+    // size, or a folder of baked probes to load instead of baking.
+    std::string env;
+    std::optional<int> probe_size;
+    std::string probe_dir;
 };
 void add_scene_options(CLI::App& command, SceneOptions& options);
 
@@ -56,6 +61,17 @@ int run_render(const RenderOptions& options);
 int run_animate(const AnimateOptions& options);
 int run_eval(const EvalOptions& options);
 int run_bench(const BenchOptions& options);
+
+// wetcloth bake-probe (apps/commands.cpp): bakes the probes plan_probes picks for the frame's
+// camera into a folder that --mode probe --probe DIR loads.
+struct BakeProbeOptions {
+    SceneOptions scene;
+    std::optional<double> time;
+    std::string out;
+    CLI::App* command = nullptr;  // set by add_bake_probe_command
+};
+void add_bake_probe_command(CLI::App& app, BakeProbeOptions& options);
+int run_bake_probe(const BakeProbeOptions& options);
 
 // wetcloth reference / wetcloth compare (apps/reference_command.cpp): the reference renderer
 // and the error metrics of speed against error (issue 6).

@@ -68,6 +68,8 @@ int main(int argc, char** argv) {
         ->check(CLI::Range(size_t(1), size_t(1) << 28))
         ->capture_default_str();
 
+    wc::app::BakeProbeOptions bake_probe_opts;
+    wc::app::add_bake_probe_command(app, bake_probe_opts);
     wc::app::ReferenceOptions reference_opts;
     wc::app::add_reference_command(app, reference_opts);
     wc::app::CompareOptions compare_opts;
@@ -101,6 +103,7 @@ int main(int argc, char** argv) {
         if (*eval) return wc::app::run_eval(eval_opts);
         if (*bench) return wc::app::run_bench(bench_opts);
         if (*bench_noise) return wc::run_bench_noise(noise_points, stdout);
+        if (*bake_probe_opts.command) return wc::app::run_bake_probe(bake_probe_opts);
         if (*reference_opts.command) return wc::app::run_reference(reference_opts);
         if (*compare_opts.command) return wc::app::run_compare(compare_opts);
         if (*profile_opts.command) return wc::app::run_profile(profile_opts);

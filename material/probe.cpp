@@ -15,6 +15,7 @@
 #include <limits>
 
 #include "material/brdf.h"
+#include "material/unit_vectors.h"
 
 namespace wc {
 
@@ -32,39 +33,8 @@ inline bool level_usable(const CubeLevel& level) {
     return true;
 }
 
-// shade.cpp's normalize_into (copied: shade.cpp keeps it file-local, and the probe pass must
-// see the same unit n and v as the shading kernel that ran before it). Squared lengths in
-// (1e-30, FLT_MAX] are normalized directly; outside that range the vector is first divided by
-// its largest component; only a zero, NaN or infinite vector has no direction.
-constexpr float kMinLength2 = 1.0e-30f;
-
-inline bool normalize_into(float x, float y, float z, glm::vec3& out) {
-    float length2 = (x * x + y * y) + z * z;
-    if (!(length2 > kMinLength2 && length2 <= std::numeric_limits<float>::max())) {
-        const float largest = std::max(std::fabs(x), std::max(std::fabs(y), std::fabs(z)));
-        if (!(largest > 0.0f && largest <= std::numeric_limits<float>::max())) return false;
-        x /= largest, y /= largest, z /= largest;
-        length2 = (x * x + y * y) + z * z;  // in [1, 3] unless a component was NaN
-        if (!(length2 >= 1.0f && length2 <= 3.0f)) return false;
-    }
-    const float inv_length = 1.0f / std::sqrt(length2);
-    out = glm::vec3(x * inv_length, y * inv_length, z * inv_length);
-    return true;
-}
-
-// shade.cpp's unit_normal_and_view: a zero (or non-finite) view vector looks along the normal
-// (v = n); a zero normal faces the viewer (n = v); both give n = v = (0, 0, 1).
-inline void unit_normal_and_view(const ProbeInputs& in, size_t k, glm::vec3& n, glm::vec3& v) {
-    const bool has_n = normalize_into(in.nx[k], in.ny[k], in.nz[k], n);
-    const bool has_v = normalize_into(in.vx[k], in.vy[k], in.vz[k], v);
-    if (!has_n && !has_v) {
-        n = v = glm::vec3(0.0f, 0.0f, 1.0f);
-    } else if (!has_n) {
-        n = v;
-    } else if (!has_v) {
-        v = n;
-    }
-}
+using unit_vectors::normalize_into;
+using unit_vectors::unit_normal_and_view;
 
 // A texture coordinate in [0, 1]; NaN (a zero, NaN or infinite direction) gives the centre.
 inline float clamp_st(float s) {
@@ -530,7 +500,7 @@ glm::vec3 box_corrected_direction(const ProbeBox& box, glm::vec3 p, glm::vec3 r)
     const glm::vec3 d((p.x + r.x * t) - box.position.x, (p.y + r.y * t) - box.position.y,
                       (p.z + r.z * t) - box.position.z);
     const float length2 = dot3(d, d);
-    if (!(length2 > kMinLength2 && length2 <= std::numeric_limits<float>::max())) return r;
+    if (!(length2 > unit_vectors::kMinLength2 && length2 <= std::numeric_limits<float>::max())) return r;
     const float inv = 1.0f / std::sqrt(length2);
     return {d.x * inv, d.y * inv, d.z * inv};
 }
