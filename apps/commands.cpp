@@ -3,6 +3,7 @@
 #include "engine/error.h"
 #include "engine/image_io.h"
 #include "engine/pipeline.h"
+#include "engine/probe.h"
 #include "engine/raster.h"
 #include "engine/scene.h"
 #include "material/noise.h"
@@ -26,13 +27,18 @@ void add_scene_options(CLI::App& command, SceneOptions& o) {
     command.add_option("scene", o.path, "glTF 2.0 scene (.gltf or .glb); none: the built-in scene");
     command.add_option("--size", o.size, "Image size WxH")->capture_default_str();
     command.add_option("--threads", o.threads, "Worker threads (0: all cores)")->capture_default_str();
-    command.add_option("--mode", o.mode, "Shading mode: analytic (spec) or wetmask (debug view of M)")
+    command.add_option("--mode", o.mode,
+                       "Shading mode: analytic (spec), wetmask (debug view of M) or probe (reflection probes)")
         ->capture_default_str();
     command.add_option("--kernels", o.kernels, "Per-pixel kernels: simd (default) or reference (plain scalar spec)")
         ->capture_default_str();
     command.add_option("--grid", o.grid, "Built-in scene only: cloth grid quads per side (default 160)");
     command.add_option("--set", o.set, "Override a wet parameter, NAME=VALUE (vectors: a,b,c); repeatable");
     command.add_option("--wet", o.wet, "Make the named material wet (\"all\": every material); repeatable");
+    command.add_option("--env", o.env,
+                       "Probe mode: equirectangular HDR environment for the probe bake (default: a procedural sky)");
+    command.add_option("--probe-size", o.probe_size, "Probe mode: texels per cube face edge of the bake (4..2048, default 128)");
+    command.add_option("--probe", o.probe_dir, "Probe mode: load baked probes from this folder (wetcloth bake-probe) instead of baking");
 }
 
 namespace {
@@ -51,15 +57,89 @@ void parse_size(const std::string& text, int& width, int& height) {
 struct Prepared {
     Scene scene;
     RenderSettings settings;
+    std::vector<BakedProbe> probes;   // probe mode: baked or loaded (the renderer points into them)
+    std::vector<int> instance_probe;  // per instance: index into probes, or -1
 };
+
+// --env, --probe-size and --probe apply to probe mode only; --probe loads what those would bake.
+void check_probe_options(const SceneOptions& o, ShadingMode mode) {
+    const char* given = !o.env.empty() ? "--env" : o.probe_size ? "--probe-size" : !o.probe_dir.empty() ? "--probe" : nullptr;
+    if (given && mode != ShadingMode::Probe) fail(std::string(given) + " applies to --mode probe only");
+    if (!o.probe_dir.empty() && (!o.env.empty() || o.probe_size))
+        fail(std::string("--probe ") + o.probe_dir + ": loads baked probes, so " + (o.env.empty() ? "--probe-size" : "--env") +
+             " does not apply");
+    if (o.probe_size && (*o.probe_size < 4 || *o.probe_size > 2048))
+        fail("--probe-size " + std::to_string(*o.probe_size) + ": must be 4..2048 texels per face edge");
+}
+
+Environment probe_environment(const SceneOptions& o) {
+    return o.env.empty() ? Environment::procedural_sky() : Environment::load_equirect(o.env);
+}
+
+std::string mib(size_t bytes) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.2f", double(bytes) / (1024.0 * 1024.0));
+    return buf;
+}
+
+// One line per probe: name, position, size, levels, bake time, memory.
+std::string probe_line(const BakedProbe& probe) {
+    const glm::vec3 p = probe.spec.box.position;
+    const int size = probe.specular.levels.empty() ? 0 : probe.specular.levels[0].size;
+    char buf[512];
+    std::snprintf(buf, sizeof buf, "probe '%s' at (%.4g, %.4g, %.4g): %dx%d x 6 faces, %d levels, bake %.1f ms, %s MiB",
+                  probe.spec.name.c_str(), double(p.x), double(p.y), double(p.z), size, size,
+                  int(probe.specular.levels.size()), probe.bake_ms, mib(probe.bytes()).c_str());
+    return buf;
+}
+
+// Probe mode: bakes the probes plan_probes picks for the frame's camera (at `time`), or loads
+// --probe DIR and assigns each visible wet instance the loaded probe whose box holds its centre
+// (else the nearest), as plan_probes does with glTF probe nodes.
+void setup_probes(Prepared& p, const SceneOptions& o, double time) {
+    if (p.settings.mode != ShadingMode::Probe) return;
+    const FrameSetup setup = make_frame_setup(p.scene, p.settings.width, p.settings.height);
+    if (!o.probe_dir.empty()) {
+        p.probes = load_probes(o.probe_dir);
+        std::vector<ProbeBox> boxes;
+        for (const BakedProbe& probe : p.probes) boxes.push_back(probe.spec.box);
+        p.instance_probe = assign_probes(p.scene, setup.view_proj, boxes);
+        return;
+    }
+    const Environment environment = probe_environment(o);
+    const ProbePlan plan = plan_probes(p.scene, setup.view_proj);
+    p.instance_probe = plan.instance_probe;
+    if (plan.probes.empty()) return;
+    ProbeBaker baker(p.scene, environment);
+    BakeSettings bake;
+    bake.size = o.probe_size.value_or(bake.size);
+    bake.time = time;
+    bake.threads = p.settings.threads;
+    for (const ProbeSpec& spec : plan.probes) p.probes.push_back(baker.bake(spec, bake));
+}
+
+void attach_probes(const Prepared& p, Renderer& renderer) {
+    if (p.settings.mode != ShadingMode::Probe) return;
+    std::vector<ProbeView> views;
+    for (const BakedProbe& probe : p.probes) views.push_back(probe.view(p.settings.env_brdf));
+    std::vector<int> assignment = p.instance_probe;
+    assignment.resize(p.scene.instances.size(), -1);
+    renderer.set_probes(std::move(views), std::move(assignment));
+}
 
 Prepared prepare(const SceneOptions& o) {
     Prepared p;
     parse_size(o.size, p.settings.width, p.settings.height);
     if (o.threads < 0) fail("--threads must be >= 0");
     p.settings.threads = o.threads;
-    if (!parse_shading_mode(o.mode, p.settings.mode)) fail("--mode " + o.mode + ": expected analytic or wetmask");
+    if (!parse_shading_mode(o.mode, p.settings.mode))
+        fail("--mode " + o.mode + ": expected analytic, wetmask or probe");
     if (!parse_kernel_path(o.kernels, p.settings.kernels)) fail("--kernels " + o.kernels + ": expected simd or reference");
+    check_probe_options(o, p.settings.mode);
+    if (!o.env.empty()) {
+        std::error_code ec;
+        if (!std::filesystem::is_regular_file(o.env, ec)) fail(o.env + ": no such file (--env)");
+    }
     if (o.grid && !o.path.empty()) fail("--grid applies to the built-in scene only, not to " + o.path);
     p.scene = o.path.empty() ? make_default_scene(o.grid.value_or(kDefaultClothQuads)) : load_gltf(o.path);
     make_materials_wet(p.scene, o.wet);
@@ -103,7 +183,10 @@ int run_render(const RenderOptions& o) {
     }
     Prepared p = prepare(o.scene);
     if (o.time) p.settings.time = *o.time;
+    setup_probes(p, o.scene, p.settings.time);
     Renderer renderer(p.scene);
+    attach_probes(p, renderer);
+    for (const BakedProbe& probe : p.probes) std::printf("%s\n", probe_line(probe).c_str());
     Frame frame;
     auto start = std::chrono::steady_clock::now();
     renderer.render(p.settings, frame);
@@ -138,7 +221,10 @@ int run_animate(const AnimateOptions& o) {
     std::error_code ec;
     std::filesystem::create_directories(o.out_dir, ec);
     if (ec) fail(o.out_dir + ": cannot create folder (" + ec.message() + ")");
+    // Probes are baked once, at the first frame's time.
+    setup_probes(p, o.scene, o.frames == 1 ? o.from : o.from + (o.to - o.from) * double(first) / double(o.frames - 1));
     Renderer renderer(p.scene);
+    attach_probes(p, renderer);
     Frame frame;
     bool tty = ::isatty(STDERR_FILENO);
     int count = last - first + 1;
@@ -169,7 +255,9 @@ int run_bench(const BenchOptions& o) {
     if (o.warmup < 0) fail("--warmup must be >= 0");
     Prepared p = prepare(o.scene);
     if (o.time) p.settings.time = *o.time;
+    setup_probes(p, o.scene, p.settings.time);  // not timed: a frame samples baked probes
     Renderer renderer(p.scene);
+    attach_probes(p, renderer);
     Frame frame;
     for (int i = 0; i < o.warmup; ++i) renderer.render(p.settings, frame);
     // A frame is timed as the peer times it: from its start to the finished framebuffer
@@ -281,6 +369,43 @@ int run_eval(const EvalOptions& o) {
         out += buf;
     }
     std::fwrite(out.data(), 1, out.size(), stdout);
+    return 0;
+}
+
+void add_bake_probe_command(CLI::App& app, BakeProbeOptions& o) {
+    CLI::App* cmd = app.add_subcommand(
+        "bake-probe", "Bake the reflection probes the frame's camera needs (Embree ray casting) into a folder");
+    add_scene_options(*cmd, o.scene);
+    cmd->add_option("--out", o.out, "Folder for probes.json and probe<i>/ (probe.json, level<L>_<face>.exr)")->required();
+    cmd->add_option("--time", o.time, "Wet animation time at which the bake evaluates the wet material (default: the scene's, else 0.3)");
+    o.command = cmd;
+}
+
+int run_bake_probe(const BakeProbeOptions& o) {
+    if (o.time) check_time("--time", *o.time);
+    if (!o.scene.probe_dir.empty()) fail("--probe " + o.scene.probe_dir + ": bake-probe bakes probes (--out DIR), it loads none");
+    if (o.out.empty()) fail("--out: the output folder name is empty");
+    {
+        std::error_code ec;
+        if (std::filesystem::exists(o.out, ec) && !std::filesystem::is_directory(o.out, ec))
+            fail(o.out + ": is a file, not a folder (--out)");
+    }
+    SceneOptions scene_options = o.scene;
+    scene_options.mode = "probe";  // bake-probe is probe mode's first half, whatever --mode says
+    Prepared p = prepare(scene_options);
+    if (o.time) p.settings.time = *o.time;
+    const auto start = std::chrono::steady_clock::now();
+    setup_probes(p, scene_options, p.settings.time);
+    const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    save_probes(o.out, p.probes);
+    size_t bytes = 0;
+    for (const BakedProbe& probe : p.probes) {
+        std::printf("%s\n", probe_line(probe).c_str());
+        bytes += probe.bytes();
+    }
+    std::printf("wrote %zu probe(s) to %s: t=%g, %s, %.1f ms in all, %s MiB%s\n", p.probes.size(), o.out.c_str(),
+                p.settings.time, o.scene.env.empty() ? "procedural sky" : o.scene.env.c_str(), ms, mib(bytes).c_str(),
+                p.probes.empty() ? " (no visible wet instance)" : "");
     return 0;
 }
 
