@@ -38,6 +38,13 @@ void add_scene_options(CLI::App& command, SceneOptions& o) {
     command.add_option("--env", o.env,
                        "Probe mode: equirectangular HDR environment for the probe bake (default: a procedural sky)");
     command.add_option("--probe-size", o.probe_size, "Probe mode: texels per cube face edge of the bake (4..2048, default 128)");
+    command.add_flag("--fast-smith", o.fast_smith, "Quality: the fast Smith-GGX visibility approximation (Hammon 2017)");
+    command.add_flag("--mask-filter", o.mask_filter, "Quality: filter the print edge over the pixel footprint");
+    command.add_option("--wet-rate", o.wet_rate, "Quality: evaluate the wet mask per pixel (1) or once per 2x2 quad (2)")
+        ->capture_default_str();
+    command.add_option("--env-brdf", o.env_brdf,
+                       "Probe mode: environment BRDF, split-sum (table) or analytic (Karis 2014 mobile fit)")
+        ->capture_default_str();
     command.add_option("--probe", o.probe_dir, "Probe mode: load baked probes from this folder (wetcloth bake-probe) instead of baking");
 }
 
@@ -60,6 +67,19 @@ struct Prepared {
     std::vector<BakedProbe> probes;   // probe mode: baked or loaded (the renderer points into them)
     std::vector<int> instance_probe;  // per instance: index into probes, or -1
 };
+
+void apply_quality_options(const SceneOptions& o, RenderSettings& settings) {
+    settings.quality.fast_smith = o.fast_smith;
+    settings.quality.mask_filter = o.mask_filter;
+    if (o.wet_rate != 1 && o.wet_rate != 2) fail("--wet-rate " + std::to_string(o.wet_rate) + ": expected 1 or 2");
+    settings.wet_shading_rate = o.wet_rate;
+    if (o.env_brdf == "split-sum")
+        settings.env_brdf = EnvBrdfMode::SplitSum;
+    else if (o.env_brdf == "analytic")
+        settings.env_brdf = EnvBrdfMode::Analytic;
+    else
+        fail("--env-brdf " + o.env_brdf + ": expected split-sum or analytic");
+}
 
 // --env, --probe-size and --probe apply to probe mode only; --probe loads what those would bake.
 void check_probe_options(const SceneOptions& o, ShadingMode mode) {
@@ -136,6 +156,7 @@ Prepared prepare(const SceneOptions& o) {
         fail("--mode " + o.mode + ": expected analytic, wetmask or probe");
     if (!parse_kernel_path(o.kernels, p.settings.kernels)) fail("--kernels " + o.kernels + ": expected simd or reference");
     check_probe_options(o, p.settings.mode);
+    apply_quality_options(o, p.settings);
     if (!o.env.empty()) {
         std::error_code ec;
         if (!std::filesystem::is_regular_file(o.env, ec)) fail(o.env + ": no such file (--env)");

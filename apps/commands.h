@@ -26,6 +26,11 @@ struct SceneOptions {
     std::string env;
     std::optional<int> probe_size;
     std::string probe_dir;
+    // Quality options (README "Quality options").
+    bool fast_smith = false;
+    bool mask_filter = false;
+    int wet_rate = 1;
+    std::string env_brdf = "split-sum";
 };
 void add_scene_options(CLI::App& command, SceneOptions& options);
 
