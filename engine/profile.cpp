@@ -172,13 +172,17 @@ std::vector<StageCost> frame_stages(const Frame& frame, double srgb_ms) {
     s.push_back({"interpolation", "tiles; 2x2 quads, helpers included", t.gather_thread_ms * scale});
     const double split = p.texture_ms + p.mask_noise_ms + p.threshold_noise_ms + p.brdf_ms + p.probe_ms;
     if (split > 0.0) {
-        s.push_back({"texture", "tiles; shading part", p.texture_ms * scale});
-        s.push_back({"mask noise", "tiles; shading part: D, 2D Perlin", p.mask_noise_ms * scale});
-        s.push_back({"threshold noise", "tiles; shading part: w_P(t), 3D Perlin", p.threshold_noise_ms * scale});
-        s.push_back({"BRDF", "tiles; shading part: wet mix + Lambert + Cook-Torrance", p.brdf_ms * scale});
-        s.push_back({"probe sampling", "tiles; shading part", p.probe_ms * scale});
+        // The parts are timed inside shade_thread_ms; a rounding-size rest is spread over them
+        // in proportion, a larger one gets its own row.
         const double rest = t.shade_thread_ms - split;
-        if (std::fabs(rest) > 0.005 * t.shade_thread_ms)
+        const bool small_rest = std::fabs(rest) <= 0.005 * t.shade_thread_ms;
+        const double part = scale * (small_rest ? t.shade_thread_ms / split : 1.0);
+        s.push_back({"texture", "tiles; shading part", p.texture_ms * part});
+        s.push_back({"mask noise", "tiles; shading part: D, 2D Perlin", p.mask_noise_ms * part});
+        s.push_back({"threshold noise", "tiles; shading part: w_P(t), 3D Perlin", p.threshold_noise_ms * part});
+        s.push_back({"BRDF", "tiles; shading part: wet mix + Lambert + Cook-Torrance", p.brdf_ms * part});
+        s.push_back({"probe sampling", "tiles; shading part", p.probe_ms * part});
+        if (!small_rest)
             s.push_back({"shading rest", "tiles; shade_thread_ms not in the parts", rest * scale});
     } else {
         s.push_back({"shading", "tiles; not split (the pipeline gave no FrameProfile parts)",
@@ -385,20 +389,23 @@ uint16_t glyph(char c) {
     }
 }
 
-constexpr int kFontScale = 2;
-constexpr int kGlyphAdvance = 4 * kFontScale;
+// Glyphs drawn 2x (3x on images 640 px wide and more), 1 px of spacing per scale step.
+int font_scale(const HeatmapImage& img) { return img.width >= 640 ? 3 : 2; }
 
-int text_width(const std::string& s) { return int(s.size()) * kGlyphAdvance - kFontScale; }
+int text_width(const HeatmapImage& img, const std::string& s) {
+    return int(s.size()) * 4 * font_scale(img) - font_scale(img);
+}
 
 void draw_text(HeatmapImage& img, int x0, int y0, const std::string& s, uint8_t value) {
+    const int scale = font_scale(img), advance = 4 * scale;
     for (size_t i = 0; i < s.size(); ++i) {
         uint16_t g = glyph(s[i]);
         for (int row = 0; row < 5; ++row)
             for (int col = 0; col < 3; ++col) {
                 if (!(g >> (3 * (4 - row) + (2 - col)) & 1)) continue;
-                for (int dy = 0; dy < kFontScale; ++dy)
-                    for (int dx = 0; dx < kFontScale; ++dx) {
-                        int x = x0 + int(i) * kGlyphAdvance + col * kFontScale + dx, y = y0 + row * kFontScale + dy;
+                for (int dy = 0; dy < scale; ++dy)
+                    for (int dx = 0; dx < scale; ++dx) {
+                        int x = x0 + int(i) * advance + col * scale + dx, y = y0 + row * scale + dy;
                         if (x < 0 || y < 0 || x >= img.width || y >= img.height) continue;
                         uint8_t* p = &img.rgb[(size_t(y) * img.width + x) * 3];
                         p[0] = p[1] = p[2] = value;
@@ -461,7 +468,14 @@ HeatmapImage make_heatmap(const FrameProfile& p, int frame_width, int frame_heig
         }
     if (!values.empty()) {
         img.min_value = *std::min_element(values.begin(), values.end());
-        img.max_value = *std::max_element(values.begin(), values.end());
+        img.max_value = img.data_max = *std::max_element(values.begin(), values.end());
+        if (field == HeatmapField::Time) {
+            // A block timer that caught a preemption must not turn the rest dark: the colour
+            // scale ends at the 99th percentile (labelled "+" when blocks lie above it).
+            std::vector<double> sorted = values;
+            std::sort(sorted.begin(), sorted.end());
+            img.max_value = sorted[size_t(0.99 * double(sorted.size() - 1))];
+        }
     }
     const double range = img.max_value - img.min_value;
     for (int by = 0; by < p.blocks_y; ++by)
@@ -487,12 +501,14 @@ HeatmapImage make_heatmap(const FrameProfile& p, int frame_width, int frame_heig
             px[0] = c[0], px[1] = c[1], px[2] = c[2];
         }
     }
-    std::string lo = short_number(img.min_value), hi = short_number(img.max_value), unit = heatmap_unit(field);
+    std::string lo = short_number(img.min_value), unit = heatmap_unit(field);
+    std::string hi = short_number(img.max_value) + (img.data_max > img.max_value ? "+" : "");
     draw_text(img, margin, label_y, lo, 235);
-    draw_text(img, img.width - margin - text_width(hi), label_y, hi, 235);
-    int unit_x = (img.width - text_width(unit)) / 2;
-    if (unit_x > margin + text_width(lo) + kGlyphAdvance &&
-        unit_x + text_width(unit) < img.width - margin - text_width(hi) - kGlyphAdvance)
+    draw_text(img, img.width - margin - text_width(img, hi), label_y, hi, 235);
+    const int gap = 4 * font_scale(img);
+    int unit_x = (img.width - text_width(img, unit)) / 2;
+    if (unit_x > margin + text_width(img, lo) + gap &&
+        unit_x + text_width(img, unit) < img.width - margin - text_width(img, hi) - gap)
         draw_text(img, unit_x, label_y, unit, 170);
     return img;
 }
