@@ -46,9 +46,22 @@ Scene load_profile_scene(const SceneOptions& o, RenderSettings& settings) {
     settings.threads = o.threads;
     if (!parse_shading_mode(o.mode, settings.mode)) fail("--mode " + o.mode + ": expected analytic or wetmask");
     if (settings.mode == ShadingMode::Probe)
-        fail("--mode probe: the profile does not set up probes yet (use analytic or wetmask)");
+        fail("--mode probe: the profile does not bake or load probes yet (use analytic or wetmask)");
     if (!parse_kernel_path(o.kernels, settings.kernels))
         fail("--kernels " + o.kernels + ": expected simd or reference");
+    const char* probe_option = !o.env.empty() ? "--env" : o.probe_size ? "--probe-size" : !o.probe_dir.empty() ? "--probe" : nullptr;
+    if (probe_option) fail(std::string(probe_option) + " applies to --mode probe only");
+    // Quality options, as the other scene commands read them.
+    settings.quality.fast_smith = o.fast_smith;
+    settings.quality.mask_filter = o.mask_filter;
+    if (o.wet_rate != 1 && o.wet_rate != 2) fail("--wet-rate " + std::to_string(o.wet_rate) + ": expected 1 or 2");
+    settings.wet_shading_rate = o.wet_rate;
+    if (o.env_brdf == "split-sum")
+        settings.env_brdf = EnvBrdfMode::SplitSum;
+    else if (o.env_brdf == "analytic")
+        settings.env_brdf = EnvBrdfMode::Analytic;
+    else
+        fail("--env-brdf " + o.env_brdf + ": expected split-sum or analytic");
     if (o.grid && !o.path.empty()) fail("--grid applies to the built-in scene only, not to " + o.path);
     Scene scene = o.path.empty() ? make_default_scene(o.grid.value_or(kDefaultClothQuads)) : load_gltf(o.path);
     make_materials_wet(scene, o.wet);
