@@ -82,7 +82,7 @@ int main(int argc, char** argv) {
         bool known = false;
         for (const CLI::App* command : app.get_subcommands({})) known |= command->get_name() == argv[1];
         if (!known) {
-            print_error(std::string("unknown command '") + argv[1] + "'", " (commands: render, animate, eval, bench, bench-noise; see --help)");
+            print_error(std::string("unknown command '") + argv[1] + "'", " (commands: render, animate, eval, bench, bench-noise, bake-probe, profile, reference, compare; see --help)");
             return 2;
         }
     }

@@ -32,7 +32,13 @@ CONFIGS = [
     ("default", []),
     ("mask_octaves=1", ["--set", "mask_octaves=1"]),
     ("kernels=reference", ["--kernels", "reference"]),
-    # e.g. ("mask-filter", ["--quality", "mask-filter"]),
+    ("mask-filter", ["--mask-filter"]),
+    ("fast-smith", ["--fast-smith"]),
+    ("wet-rate=2", ["--wet-rate", "2"]),
+    ("fast-smith+wet-rate=2", ["--fast-smith", "--wet-rate", "2"]),
+    ("mask-filter+fast-smith", ["--mask-filter", "--fast-smith"]),
+    ("mask-filter+wet-rate=2", ["--mask-filter", "--wet-rate", "2"]),
+    ("cheapest", ["--set", "mask_octaves=1", "--fast-smith", "--wet-rate", "2"]),
 ]
 
 # Scenes: (name, scene arguments shared by reference, render and bench).
