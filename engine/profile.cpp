@@ -166,7 +166,7 @@ std::vector<StageCost> frame_stages(const Frame& frame, double srgb_ms) {
     std::vector<StageCost> s;
     s.push_back({"vertex", "wall", t.vertex_ms});
     s.push_back({"clip+setup+bin", "wall, parallel chunks", t.setup_bin_ms});
-    s.push_back({"bin merge", "wall", t.merge_ms});
+    s.push_back({"bin merge", "wall, one thread", t.merge_ms, t.merge_ms});
     s.push_back({"raster+depth", "tiles; one fused kernel: coverage and depth test are not timed apart",
                  t.raster_thread_ms * scale});
     s.push_back({"interpolation", "tiles; 2x2 quads, helpers included", t.gather_thread_ms * scale});
@@ -190,9 +190,9 @@ std::vector<StageCost> frame_stages(const Frame& frame, double srgb_ms) {
     }
     double resolve = t.write_thread_ms * scale + srgb_ms;
     if (thread_sum <= 0.0) resolve += t.tiles_ms;  // nothing timed inside the tiles: background fill only
-    s.push_back({"resolve+output", "tiles' framebuffer writes + 8-bit sRGB conversion", resolve});
-    s.push_back({"other", "frame set-up, counter sums (total_ms - timed stages)",
-                 t.total_ms - (t.vertex_ms + t.setup_bin_ms + t.merge_ms + t.tiles_ms)});
+    s.push_back({"resolve+output", "tiles' framebuffer writes + 8-bit sRGB conversion (one thread)", resolve, srgb_ms});
+    const double other = t.total_ms - (t.vertex_ms + t.setup_bin_ms + t.merge_ms + t.tiles_ms);
+    s.push_back({"other", "frame set-up, counter sums (total_ms - timed stages), one thread", other, other});
     return s;
 }
 
@@ -274,15 +274,20 @@ DeviceVerdict judge_device(const DeviceProfile& device, const ProfileResult& run
     const double pixels = double(run.width) * double(run.height);
     v.budget_cycles_per_pixel = budget_cycles_per_pixel(device, run.width, run.height);
     v.budget_frame_ms = 1000.0 / device.fps;
-    // ms x 1e6 x GHz = cycles; on every thread the run used, then the device's cycles for them.
-    auto cycles_px = [&](double ms) { return ms * 1e6 * host_ghz * double(run.threads) * device.core_factor / pixels; };
-    v.cycles_per_pixel = cycles_px(run.frame_ms);
+    // ms x 1e6 x GHz = cycles; parallel work on every thread the run used, a serial part on one
+    // thread while every device core waits; then the device's cycles for them.
+    auto cycles_px = [&](double ms, double serial_ms) {
+        const double core_ms = (ms - serial_ms) * double(run.threads) + serial_ms * double(device.cores);
+        return core_ms * 1e6 * host_ghz * device.core_factor / pixels;
+    };
+    v.cycles_per_pixel = 0.0;
+    for (const StageCost& s : run.stages) v.cycles_per_pixel += cycles_px(s.wall_ms, s.serial_ms);
     v.device_frame_ms = v.cycles_per_pixel * pixels / (double(device.cores) * device.clock_ghz * 1e6);
     v.headroom_cycles_per_pixel = v.budget_cycles_per_pixel - v.cycles_per_pixel;
     v.fits = v.cycles_per_pixel <= v.budget_cycles_per_pixel;
     double largest = -1.0;
     for (const StageCost& s : run.stages) {
-        StageBudget b{s.name, cycles_px(s.wall_ms), 0.0};
+        StageBudget b{s.name, cycles_px(s.wall_ms, s.serial_ms), 0.0};
         b.budget_share = b.device_cycles_per_pixel / v.budget_cycles_per_pixel;
         if (s.name != "other" && b.device_cycles_per_pixel > largest) {
             largest = b.device_cycles_per_pixel;
@@ -633,8 +638,9 @@ double per_shaded_ns(const ProfileResult& r, double ms) {
 
 const char* kModelStatement =
     "a model, not a measurement on the device: device cycles = host wall ms x threads x host GHz x 1e6 x "
-    "core_factor; budget = cores x clock / (width x height x fps); it assumes the work spreads evenly over the "
-    "device's cores and that core_factor captures the per-clock speed difference at equal SIMD width";
+    "core_factor (a one-thread part: x the device's cores, which wait for it); budget = cores x clock / (width x "
+    "height x fps); it assumes the parallel work spreads evenly over the device's cores and that core_factor "
+    "captures the per-clock speed difference at equal SIMD width";
 
 }  // namespace
 

@@ -62,6 +62,7 @@ struct StageCost {
     std::string name;
     std::string note;     // how it was measured
     double wall_ms = 0.0; // frame wall time attributed to the stage
+    double serial_ms = 0.0;  // the part of wall_ms that runs on one thread (the others idle)
 };
 
 // The stages of one profiled frame, in frame wall time. srgb_ms is the 8-bit conversion the
@@ -126,7 +127,9 @@ struct DeviceVerdict {
     std::vector<StageBudget> stages;
 };
 
-// The model applied to a run: device cycles = wall ms x threads x host_ghz x 1e6 x core_factor.
+// The model applied to a run: device cycles = wall ms x threads x host_ghz x 1e6 x core_factor
+// for the parallel work; a serial part (bin merge, sRGB conversion, frame set-up) holds every
+// device core for its time, so it counts wall ms x device cores instead.
 DeviceVerdict judge_device(const DeviceProfile& device, const ProfileResult& run, double host_ghz, int host_cores);
 
 // --- Heatmap, CSV, report ------------------------------------------------------------------------

@@ -247,7 +247,15 @@ TEST_CASE("profile: the device verdict converts host time to device cycles", "[p
     CHECK(v.budget_frame_ms == Approx(1000.0 / 30));
     REQUIRE(v.stages.size() == 4);
     CHECK(v.stages[1].device_cycles_per_pixel == Approx(234.375 * 0.6));
+    // A one-thread part holds all 4 device cores for its time: 1 ms of it counts 4 core-ms,
+    // 1 ms on the run's 2 threads counts 2.
+    run.stages[0].serial_ms = 1.0;
+    wc::DeviceVerdict serial = wc::judge_device(d, run, 3.6, 2);
+    CHECK(serial.stages[0].device_cycles_per_pixel == Approx(2.0 * v.stages[0].device_cycles_per_pixel));
+    CHECK(serial.cycles_per_pixel == Approx(234.375 * 1.1));
+    run.stages[0].serial_ms = 0.0;
     run.frame_ms = 5.0;
+    for (wc::StageCost& s : run.stages) s.wall_ms *= 0.5;
     CHECK(wc::judge_device(d, run, 3.6, 4).fits);
     CHECK_FALSE(wc::judge_device(d, run, 3.6, 4).host_has_fewer_cores);
 }
