@@ -3,6 +3,7 @@
 #include "engine/error.h"
 #include "material/brdf.h"
 
+#include <tbb/parallel_for.h>
 #include <OpenImageIO/imageio.h>
 
 #include <algorithm>
@@ -75,8 +76,15 @@ void StagedImage::commit() {
 
 std::vector<unsigned char> frame_to_srgb8(const Frame& frame) {
     std::vector<unsigned char> bytes(frame.rgb.size());
-    for (size_t i = 0; i < frame.rgb.size(); ++i)
-        bytes[i] = (unsigned char)std::lrint(srgb_encode(frame.rgb[i] * frame.exposure) * 255.0f);
+    // Exact table search per value (no pow), in row chunks over the cores: the resolve stage of
+    // a frame was a third of its time with one pow per channel on one thread.
+    const size_t row = size_t(frame.width) * 3, rows = row ? frame.rgb.size() / row : 0;
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, rows, 16), [&](const tbb::blocked_range<size_t>& r) {
+        srgb8_encode_batch(frame.rgb.data() + r.begin() * row, frame.exposure, bytes.data() + r.begin() * row,
+                           (r.end() - r.begin()) * row);
+    });
+    const size_t done = rows * row;  // a frame whose rgb is not whole rows (never from the renderer)
+    srgb8_encode_batch(frame.rgb.data() + done, frame.exposure, bytes.data() + done, frame.rgb.size() - done);
     return bytes;
 }
 

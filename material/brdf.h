@@ -6,6 +6,8 @@
 
 #include <glm/vec3.hpp>
 
+#include <cstddef>
+
 namespace wc {
 
 inline constexpr float kPi = 3.14159265358979323846f;
@@ -59,5 +61,9 @@ float cook_torrance_cos(glm::vec3 n, glm::vec3 v, glm::vec3 l, float roughness, 
 // sRGB transfer function (IEC 61966-2-1), input clamped to [0, 1].
 float srgb_encode(float linear);
 float srgb_decode(float encoded);
+
+// out[k] = lrint(srgb_encode(in[k] * scale) * 255), exactly, without a pow per value: a table
+// over the float's bits (built once from the curve's 255 steps) and one compare per value.
+void srgb8_encode_batch(const float* in, float scale, unsigned char* out, size_t n);
 
 }  // namespace wc

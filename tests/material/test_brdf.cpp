@@ -2,6 +2,8 @@
 // the sRGB curve.
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <cstring>
+#include <vector>
 #include <glm/geometric.hpp>
 #include <limits>
 #include <random>
@@ -273,5 +275,48 @@ TEST_CASE("sRGB transfer function of IEC 61966-2-1", "[brdf]") {
         const float x = i / 1000.0f;
         REQUIRE(wc::srgb_decode(wc::srgb_encode(x)) == Approx(x).margin(1e-6).epsilon(1e-5));
         if (i > 0) REQUIRE(wc::srgb_encode(x) > wc::srgb_encode((i - 1) / 1000.0f));
+    }
+}
+
+TEST_CASE("srgb8_encode_batch gives lrint(srgb_encode(x) * 255) for every kind of input", "[brdf][srgb]") {
+    // Every 61st float bit pattern in [0, 1.25] plus the extremes: the batch against the scalar.
+    std::vector<float> in;
+    for (uint32_t bits = 0; bits <= 0x3fa00000u; bits += 61) {
+        float x;
+        std::memcpy(&x, &bits, sizeof x);
+        in.push_back(x);
+        in.push_back(-x);
+    }
+    for (float x : {0.0f, -0.0f, 1.0f, 1e30f, std::numeric_limits<float>::infinity(),
+                    -std::numeric_limits<float>::infinity(), std::numeric_limits<float>::quiet_NaN(),
+                    std::numeric_limits<float>::denorm_min(), 0.0031308f, 0.04045f})
+        in.push_back(x);
+    for (float scale : {1.0f, 0.7f, 3.0f}) {
+        std::vector<unsigned char> out(in.size());
+        wc::srgb8_encode_batch(in.data(), scale, out.data(), in.size());
+        size_t mismatches = 0;
+        for (size_t i = 0; i < in.size(); ++i)
+            mismatches += out[i] != (unsigned char)std::lrint(wc::srgb_encode(in[i] * scale) * 255.0f);
+        INFO("scale " << scale << ": " << in.size() << " values");
+        REQUIRE(mismatches == 0);
+    }
+    // Every step, and the float just below it, exactly: the table's boundaries are the curve's.
+    for (int k = 1; k < 256; ++k) {
+        uint32_t lo = 0, hi = 0x3f800000u;
+        while (lo < hi) {
+            const uint32_t mid = lo + (hi - lo) / 2;
+            float x;
+            std::memcpy(&x, &mid, sizeof x);
+            if (std::lrint(wc::srgb_encode(x) * 255.0f) >= k) hi = mid; else lo = mid + 1;
+        }
+        float step, below;
+        std::memcpy(&step, &lo, sizeof step);
+        const uint32_t below_bits = lo - 1;
+        std::memcpy(&below, &below_bits, sizeof below);
+        unsigned char got[2];
+        const float xs[2] = {step, below};
+        wc::srgb8_encode_batch(xs, 1.0f, got, 2);
+        REQUIRE(int(got[0]) == k);
+        REQUIRE(int(got[1]) == k - 1);
     }
 }
