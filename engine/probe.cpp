@@ -222,6 +222,7 @@ ProbePlan plan_probes(const Scene& scene, const glm::mat4& view_proj) {
             spec.box.box_min = b.min;
             spec.box.box_max = b.max;
             spec.box.parallax = true;
+            spec.exclude_instance = int(i);
             plan.instance_probe[i] = int(plan.probes.size());
             plan.probes.push_back(spec);
         }
@@ -312,7 +313,8 @@ struct ProbeBaker::Impl {
     }
 
     void build();
-    glm::vec3 trace(glm::vec3 origin, glm::vec3 dir, const std::vector<WetFrame>& frames, float cone_angle) const;
+    glm::vec3 trace(glm::vec3 origin, glm::vec3 dir, const std::vector<WetFrame>& frames, float cone_angle,
+                    int exclude_instance = -1) const;
     glm::vec3 shade(const Geometry& g, unsigned prim, float bu, float bv, glm::vec3 origin, glm::vec3 dir, float t,
                     const std::vector<WetFrame>& frames, float cone_angle) const;
     std::vector<WetFrame> wet_frames(double time) const {
@@ -495,7 +497,7 @@ glm::vec3 ProbeBaker::Impl::shade(const Geometry& g, unsigned prim, float bu, fl
 }
 
 glm::vec3 ProbeBaker::Impl::trace(glm::vec3 origin, glm::vec3 dir, const std::vector<WetFrame>& frames,
-                                  float cone_angle) const {
+                                  float cone_angle, int exclude_instance) const {
     const glm::vec3 d = unit_or(dir, glm::vec3(0.0f, 1.0f, 0.0f));
     RTCRayHit rh{};
     rh.ray.org_x = origin.x, rh.ray.org_y = origin.y, rh.ray.org_z = origin.z;
@@ -509,6 +511,18 @@ glm::vec3 ProbeBaker::Impl::trace(glm::vec3 origin, glm::vec3 dir, const std::ve
     RTCIntersectContext context;
     rtcInitIntersectContext(&context);
     rtcIntersect1(rtc, &context, &rh);
+    // Hits on the excluded instance: go on along the same ray past them (the same ray gives the
+    // same t, so the next float after it skips exactly that hit); a few layers at most.
+    for (int skipped = 0; exclude_instance >= 0 && rh.hit.geomID < geometries.size() &&
+                          geometries[rh.hit.geomID]->instance == exclude_instance;
+         ++skipped) {
+        if (skipped == 64) return environment.radiance(dir);
+        rh.ray.tnear = std::nextafter(rh.ray.tfar, kInf);
+        rh.ray.tfar = kInf;
+        rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+        rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+        rtcIntersect1(rtc, &context, &rh);
+    }
     if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID || rh.hit.geomID >= geometries.size())
         return environment.radiance(dir);
     const glm::vec3 c = shade(*geometries[rh.hit.geomID], rh.hit.primID, rh.hit.u, rh.hit.v, origin, d, rh.ray.tfar,
@@ -559,7 +573,7 @@ BakedProbe ProbeBaker::bake(const ProbeSpec& spec, const BakeSettings& settings)
                 float* out = base.face[size_t(face)].data() + size_t(y) * size_t(size) * 3;
                 for (int x = 0; x < size; ++x) {
                     const glm::vec3 dir = cube_texel_direction(face, size, x, y);
-                    const glm::vec3 c = impl_->trace(spec.box.position, dir, frames, cone_angle);
+                    const glm::vec3 c = impl_->trace(spec.box.position, dir, frames, cone_angle, spec.exclude_instance);
                     out[3 * x] = c.x, out[3 * x + 1] = c.y, out[3 * x + 2] = c.z;
                 }
             }

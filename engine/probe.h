@@ -40,6 +40,10 @@ glm::vec3 procedural_sky_radiance(glm::vec3 dir);
 struct ProbeSpec {
     std::string name;  // the glTF node, or the wet instance's node for a default probe
     ProbeBox box;
+    // The instance the capture does not see (a default probe's own object): a surface does not
+    // reflect itself through its probe, and a capture point at the centre of a draped cloth's
+    // bounds would otherwise see mostly the cloth's own underside. -1: the whole scene.
+    int exclude_instance = -1;
 };
 
 // Which probes a frame needs: only probes that some visible wet instance samples. From the

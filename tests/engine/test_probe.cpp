@@ -447,6 +447,45 @@ TEST_CASE("probe: default placement puts one probe on each visible wet instance"
     REQUIRE(wc::plan_probes(scene, test_view_proj()).probes.empty());
 }
 
+TEST_CASE("probe: a default probe does not see its own object but sees the others", "[probe]") {
+    // A wet closed box seen from its inside (double-sided, so visible from there), a dry one
+    // beside it; the default probe sits at the wet box's centre.
+    wc::Scene scene;
+    const int wet = add_material(scene, glm::vec3(0.8f), true, "wet");
+    scene.materials[size_t(wet)].double_sided = true;
+    const int dry = add_material(scene, glm::vec3(0.8f), false, "dry");
+    add_inward_cube(scene, glm::vec3(0.0f), 0.5f, wet, "own");
+    add_inward_cube(scene, glm::vec3(0.0f, 0.0f, -3.0f), 0.5f, dry, "other");
+    scene.materials[size_t(dry)].double_sided = true;
+    const wc::ProbePlan plan = wc::plan_probes(scene, test_view_proj());
+    REQUIRE(plan.probes.size() == 1);
+    REQUIRE(plan.probes[0].exclude_instance == 0);
+    wc::ProbeBaker baker(scene, wc::Environment::procedural_sky());
+    wc::BakeSettings settings;
+    settings.size = 8;
+    settings.samples = 4;
+    auto sky_texels = [](const wc::BakedProbe& probe) {
+        const wc::CubeLevel& level0 = probe.specular.levels[0];
+        int sky = 0;
+        for (int f = 0; f < wc::kCubeFaces; ++f)
+            for (int y = 0; y < 8; ++y)
+                for (int x = 0; x < 8; ++x) {
+                    const glm::vec3 want = wc::procedural_sky_radiance(wc::cube_texel_direction(f, 8, x, y));
+                    const float* got = &level0.face[size_t(f)][size_t(y * 8 + x) * 3];
+                    sky += got[0] == want.x && got[1] == want.y && got[2] == want.z;
+                }
+        return sky;
+    };
+    // Excluded: everything but the other box's direction (-z face, its centre texels) is sky.
+    const int with_exclusion = sky_texels(baker.bake(plan.probes[0], settings));
+    REQUIRE(with_exclusion < 6 * 64);
+    REQUIRE(with_exclusion >= 5 * 64);
+    // The whole scene: the own box surrounds the probe, so no texel sees the sky.
+    wc::ProbeSpec whole = plan.probes[0];
+    whole.exclude_instance = -1;
+    REQUIRE(sky_texels(baker.bake(whole, settings)) == 0);
+}
+
 TEST_CASE("probe: glTF probe nodes are taken by containment then by nearness", "[probe]") {
     wc::Scene scene;
     const int wet = add_material(scene, glm::vec3(0.5f), true, "wet");
