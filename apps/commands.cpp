@@ -61,12 +61,6 @@ void parse_size(const std::string& text, int& width, int& height) {
     height = h;
 }
 
-struct Prepared {
-    Scene scene;
-    RenderSettings settings;
-    std::vector<BakedProbe> probes;   // probe mode: baked or loaded (the renderer points into them)
-    std::vector<int> instance_probe;  // per instance: index into probes, or -1
-};
 
 void apply_quality_options(const SceneOptions& o, RenderSettings& settings) {
     settings.quality.fast_smith = o.fast_smith;
@@ -113,6 +107,8 @@ std::string probe_line(const BakedProbe& probe) {
     return buf;
 }
 
+}  // namespace
+
 // Probe mode: bakes the probes plan_probes picks for the frame's camera (at `time`), or loads
 // --probe DIR and assigns each visible wet instance the loaded probe whose box holds its centre
 // (else the nearest), as plan_probes does with glTF probe nodes.
@@ -140,8 +136,7 @@ void setup_probes(Prepared& p, const SceneOptions& o, double time) {
 
 void attach_probes(const Prepared& p, Renderer& renderer) {
     if (p.settings.mode != ShadingMode::Probe) return;
-    std::vector<ProbeView> views;
-    for (const BakedProbe& probe : p.probes) views.push_back(probe.view(p.settings.env_brdf));
+    std::vector<ProbeView> views = probe_views(p);
     std::vector<int> assignment = p.instance_probe;
     assignment.resize(p.scene.instances.size(), -1);
     renderer.set_probes(std::move(views), std::move(assignment));
@@ -169,16 +164,25 @@ Prepared prepare(const SceneOptions& o) {
     return p;
 }
 
-void check_time(const char* option, double t) {
-    if (!std::isfinite(t) || t < 0.0) fail(std::string(option) + ": time must be a finite number >= 0");
-}
-
 void ensure_parent_folder(const std::string& file) {
     std::filesystem::path parent = std::filesystem::path(file).parent_path();
     std::error_code ec;
     if (!parent.empty()) std::filesystem::create_directories(parent, ec);
     if (ec) fail(file + ": cannot create folder " + parent.string() + " (" + ec.message() + ")");
 }
+
+std::vector<ProbeView> probe_views(const Prepared& p) {
+    std::vector<ProbeView> views;
+    for (const BakedProbe& probe : p.probes) views.push_back(probe.view(p.settings.env_brdf));
+    return views;
+}
+
+namespace {
+
+void check_time(const char* option, double t) {
+    if (!std::isfinite(t) || t < 0.0) fail(std::string(option) + ": time must be a finite number >= 0");
+}
+
 
 std::string summary(const Frame& f, double t, double ms) {
     const FrameCounters& c = f.counters;

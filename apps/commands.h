@@ -1,6 +1,10 @@
 // The wetcloth commands, each a thin layer over engine/.
 #pragma once
 
+#include "engine/pipeline.h"
+#include "engine/probe.h"
+#include "engine/scene.h"
+
 #include <optional>
 #include <string>
 #include <vector>
@@ -33,6 +37,22 @@ struct SceneOptions {
     std::string env_brdf = "split-sum";
 };
 void add_scene_options(CLI::App& command, SceneOptions& options);
+
+// What the scene options name, ready to render: the scene (wet overrides applied), the
+// settings, and in probe mode the probes (baked or loaded) with each instance's probe.
+struct Prepared {
+    Scene scene;
+    RenderSettings settings;
+    std::vector<BakedProbe> probes;   // probe mode: baked or loaded (the renderer points into them)
+    std::vector<int> instance_probe;  // per instance: index into probes, or -1
+};
+Prepared prepare(const SceneOptions& options);
+// Probe mode: bakes the probes the frame needs at `time` (or loads --probe DIR); else nothing.
+void setup_probes(Prepared& prepared, const SceneOptions& options, double time);
+void attach_probes(const Prepared& prepared, Renderer& renderer);
+std::vector<ProbeView> probe_views(const Prepared& prepared);
+// Creates the folder an output file goes in; wc::Error naming the file when it cannot.
+void ensure_parent_folder(const std::string& file);
 
 struct RenderOptions {
     SceneOptions scene;

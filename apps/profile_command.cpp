@@ -28,48 +28,6 @@ namespace fs = std::filesystem;
 
 constexpr double kDefaultHostGhz = 3.6;  // ../shared/spec/platform-notes.md: a dependent-add chain
 
-void parse_profile_size(const std::string& text, int& width, int& height) {
-    int w = 0, h = 0;
-    char x = 0, extra = 0;
-    if (std::sscanf(text.c_str(), "%d%c%d%c", &w, &x, &h, &extra) != 3 || (x != 'x' && x != 'X'))
-        fail("--size " + text + ": expected WxH, e.g. 1280x720");
-    if (w < 1 || h < 1 || w > kMaxImageSide || h > kMaxImageSide)
-        fail("--size " + text + ": each side must be 1.." + std::to_string(kMaxImageSide));
-    width = w;
-    height = h;
-}
-
-// The scene and settings the scene options name (as the other commands read them).
-Scene load_profile_scene(const SceneOptions& o, RenderSettings& settings) {
-    parse_profile_size(o.size, settings.width, settings.height);
-    if (o.threads < 0) fail("--threads must be >= 0");
-    settings.threads = o.threads;
-    if (!parse_shading_mode(o.mode, settings.mode)) fail("--mode " + o.mode + ": expected analytic or wetmask");
-    if (settings.mode == ShadingMode::Probe)
-        fail("--mode probe: the profile does not bake or load probes yet (use analytic or wetmask)");
-    if (!parse_kernel_path(o.kernels, settings.kernels))
-        fail("--kernels " + o.kernels + ": expected simd or reference");
-    const char* probe_option = !o.env.empty() ? "--env" : o.probe_size ? "--probe-size" : !o.probe_dir.empty() ? "--probe" : nullptr;
-    if (probe_option) fail(std::string(probe_option) + " applies to --mode probe only");
-    // Quality options, as the other scene commands read them.
-    settings.quality.fast_smith = o.fast_smith;
-    settings.quality.mask_filter = o.mask_filter;
-    if (o.wet_rate != 1 && o.wet_rate != 2) fail("--wet-rate " + std::to_string(o.wet_rate) + ": expected 1 or 2");
-    settings.wet_shading_rate = o.wet_rate;
-    if (o.env_brdf == "split-sum")
-        settings.env_brdf = EnvBrdfMode::SplitSum;
-    else if (o.env_brdf == "analytic")
-        settings.env_brdf = EnvBrdfMode::Analytic;
-    else
-        fail("--env-brdf " + o.env_brdf + ": expected split-sum or analytic");
-    if (o.grid && !o.path.empty()) fail("--grid applies to the built-in scene only, not to " + o.path);
-    Scene scene = o.path.empty() ? make_default_scene(o.grid.value_or(kDefaultClothQuads)) : load_gltf(o.path);
-    make_materials_wet(scene, o.wet);
-    apply_wet_overrides(scene, o.set);
-    settings.time = scene.time.value_or(0.3);
-    return scene;
-}
-
 }  // namespace
 
 void add_profile_command(CLI::App& app, ProfileOptions& o) {
@@ -120,9 +78,11 @@ int run_profile(const ProfileOptions& o) {
         if (fs::is_regular_file(host_file, ec)) host_ghz = load_device_profile(host_file.string()).clock_ghz;
     }
 
-    RenderSettings settings;
-    Scene scene = load_profile_scene(o.scene, settings);
+    Prepared prepared = prepare(o.scene);
+    RenderSettings& settings = prepared.settings;
+    const Scene& scene = prepared.scene;
     if (o.time) settings.time = *o.time;
+    setup_probes(prepared, o.scene, settings.time);
 
     std::error_code ec;
     fs::create_directories(o.out, ec);
@@ -136,6 +96,8 @@ int run_profile(const ProfileOptions& o) {
     request.settings = settings;
     request.frames = o.frames;
     request.warmup = 1;
+    request.probes = probe_views(prepared);
+    request.instance_probe = prepared.instance_probe;
     ProfileResult run = profile_scene(scene, request);
     const int host_cores = host_core_count();
     const HostInfo host = describe_host(host_ghz);

@@ -19,28 +19,6 @@
 
 namespace wc::app {
 
-namespace {
-
-void parse_reference_size(const std::string& text, int& width, int& height) {
-    int w = 0, h = 0;
-    char x = 0, extra = 0;
-    if (std::sscanf(text.c_str(), "%d%c%d%c", &w, &x, &h, &extra) != 3 || (x != 'x' && x != 'X'))
-        fail("--size " + text + ": expected WxH, e.g. 1280x720");
-    if (w < 1 || h < 1 || w > kMaxImageSide || h > kMaxImageSide)
-        fail("--size " + text + ": each side must be 1.." + std::to_string(kMaxImageSide));
-    width = w;
-    height = h;
-}
-
-void make_parent_folder(const std::string& file) {
-    std::filesystem::path parent = std::filesystem::path(file).parent_path();
-    std::error_code ec;
-    if (!parent.empty()) std::filesystem::create_directories(parent, ec);
-    if (ec) fail(file + ": cannot create folder " + parent.string() + " (" + ec.message() + ")");
-}
-
-}  // namespace
-
 void add_reference_command(CLI::App& app, ReferenceOptions& o) {
     CLI::App* cmd = app.add_subcommand(
         "reference", "Render the reference image: ray cast (Embree), double precision, N x N samples per pixel");
@@ -72,20 +50,17 @@ int run_reference(const ReferenceOptions& o) {
         if (std::filesystem::weakly_canonical(o.out, ec1) == std::filesystem::weakly_canonical(o.linear_out, ec2))
             fail("--out and --linear-out name the same file " + o.out);
     }
-    ReferenceSettings settings;
-    parse_reference_size(o.scene.size, settings.width, settings.height);
-    if (o.scene.threads < 0) fail("--threads must be >= 0");
-    settings.threads = o.scene.threads;
-    if (!parse_shading_mode(o.scene.mode, settings.mode)) fail("--mode " + o.scene.mode + ": expected analytic or wetmask");
-    if (settings.mode == ShadingMode::Probe)
+    // The scene options as every command reads them; the reference has one kernel path, no
+    // probes and no quality options (it is the yardstick those are measured against).
+    Prepared prepared = prepare(o.scene);
+    const Scene& scene = prepared.scene;
+    if (prepared.settings.mode == ShadingMode::Probe)
         fail("--mode probe: the reference renderer has analytic and wetmask modes only");
-    KernelPath kernels;  // accepted for a common command line; the reference has one path
-    if (!parse_kernel_path(o.scene.kernels, kernels)) fail("--kernels " + o.scene.kernels + ": expected simd or reference");
-    if (o.scene.grid && !o.scene.path.empty()) fail("--grid applies to the built-in scene only, not to " + o.scene.path);
-    Scene scene = o.scene.path.empty() ? make_default_scene(o.scene.grid.value_or(kDefaultClothQuads))
-                                       : load_gltf(o.scene.path);
-    make_materials_wet(scene, o.scene.wet);
-    apply_wet_overrides(scene, o.scene.set);
+    ReferenceSettings settings;
+    settings.width = prepared.settings.width;
+    settings.height = prepared.settings.height;
+    settings.threads = prepared.settings.threads;
+    settings.mode = prepared.settings.mode;
     settings.time = o.time ? *o.time : scene.time.value_or(0.3);
     settings.samples_per_side = o.spp;
     settings.jitter = !o.no_jitter;
@@ -96,7 +71,7 @@ int run_reference(const ReferenceOptions& o) {
     std::string written;
     for (const std::string* path : {&o.out, &o.linear_out}) {
         if (path->empty()) continue;
-        make_parent_folder(*path);
+        ensure_parent_folder(*path);
         staged.push_back(std::make_unique<StagedImage>(*path));
         if (path == &o.out)
             staged.back()->write_srgb(frame);

@@ -209,6 +209,7 @@ ProfileResult profile_scene(const Scene& scene, const ProfileRequest& request) {
         scope.emplace(target);
     }
     Renderer renderer(scene);
+    if (!request.instance_probe.empty()) renderer.set_probes(request.probes, request.instance_probe);
     Frame frame;
     for (int i = 0; i < request.warmup; ++i) renderer.render(settings, frame);
     std::vector<std::vector<StageCost>> stages;

@@ -77,6 +77,9 @@ struct ProfileRequest {
     int frames = 5;           // profiled frames (median), after `warmup` untimed ones
     int warmup = 1;
     int simd_bits = 0;        // > 0: dispatch to the best SIMD target at most this wide
+    // Probe mode: the probes and each instance's probe (Renderer::set_probes); empty: none.
+    std::vector<ProbeView> probes;
+    std::vector<int> instance_probe;
 };
 
 struct ProfileResult {

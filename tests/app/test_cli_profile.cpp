@@ -33,6 +33,9 @@ TEST_CASE("cli profile: the built-in scene writes report.json heatmap.png and bl
          " --device " + q(b), ""},
         {"profile --size 64x48 --grid 8 --frames 1 --out " + q(in_dir(dir, "bad")) + " --device " +
          q(in_dir(dir, "missing.json")), ""},
+        {"profile --mode probe --probe-size 8 --size 96x64 --grid 16 --frames 1 --out " + q(in_dir(dir, "probe")) +
+             " --device " + q(b),
+         ""},
     });
     {
         INFO(r[0].out);
@@ -73,6 +76,16 @@ TEST_CASE("cli profile: the built-in scene writes report.json heatmap.png and bl
 
     check_one_line_failure(r[1], {"missing.json"});
     CHECK(r[1].code == 1);
+
+    // Probe mode: the probe pass is a timed stage and its pixels are counted.
+    INFO(r[2].out);
+    REQUIRE(r[2].code == 0);
+    nlohmann::json probe = nlohmann::json::parse(read_bytes(in_dir(in_dir(dir, "probe"), "report.json")));
+    CHECK(probe["run"]["counters"]["probe_pixels"].get<uint64_t>() > 0);
+    bool probe_stage = false;
+    for (const auto& stage : probe["run"]["stages"])
+        if (stage["name"] == "probe sampling") probe_stage = stage["wall_ms"].get<double>() > 0.0;
+    CHECK(probe_stage);
 }
 
 TEST_CASE("cli profile: bad device files and options are refused in one line", "[cli][profile]") {
