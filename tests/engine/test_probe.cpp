@@ -4,6 +4,7 @@
 #include "engine/embree_device.h"
 #include "engine/error.h"
 #include "engine/image_io.h"
+#include "engine/pipeline.h"
 #include "engine/probe.h"
 #include "engine/scene.h"
 #include "material/brdf.h"
@@ -573,4 +574,82 @@ TEST_CASE("probe: a missing or broken environment image is refused naming the fi
     const glm::vec3 up = env.radiance({0, 1, 0});
     REQUIRE(std::isfinite(up.x));
     REQUIRE(up.x >= 0.0f);
+}
+
+TEST_CASE("probe: a mirror-smooth wet floor reflects the ceiling panel where geometry says", "[probe][mirror]") {
+    // A closed black room (ambient-lit, no light reaches: irradiance 0), a white panel under its
+    // ceiling, a wet floor with R = 0, S = 1 and no diffuse. The probe's box is the room, so its
+    // parallax correction is exact for the ceiling: each floor pixel must show the panel exactly
+    // where the camera ray, mirrored at the floor, meets the ceiling inside the panel.
+    wc::Scene scene;
+    const int black = add_material(scene, glm::vec3(0.0f), false, "walls");
+    const int white = add_material(scene, glm::vec3(1.0f), false, "panel");
+    scene.materials[size_t(white)].double_sided = true;
+    const int wet = add_material(scene, glm::vec3(0.0f), true, "floor");
+    wc::WetParams& p = scene.materials[size_t(wet)].wet_params;
+    p.roughness_dry = p.roughness_wet = 0.0f;
+    p.specular_dry = p.specular_wet = 1.0f;
+    p.dark_color = glm::vec3(0.0f);
+    p.k_d = 0.0f;
+    add_inward_cube(scene, glm::vec3(0.0f, 1.0f, 0.0f), 1.0f, black, "room");
+    std::vector<glm::vec3> corners, fronts;
+    add_quad(corners, fronts, glm::vec3(0.0f, 1.999f, -0.3f), 1, 0.3f, glm::vec3(0, -1, 0));
+    add_triangles(scene, corners, fronts, white, "panel");
+    corners.clear(), fronts.clear();
+    add_quad(corners, fronts, glm::vec3(0.0f, 0.001f, 0.0f), 1, 0.98f, glm::vec3(0, 1, 0));
+    add_triangles(scene, corners, fronts, wet, "floor");
+    scene.lights.push_back({glm::vec3(0, 1, 0), glm::vec3(0.0f)});  // a light, but no irradiance
+    scene.ambient_radiance = glm::vec3(1.0f);
+    scene.camera.present = true;
+    scene.camera.yfov = 1.2f;
+    scene.camera.world = glm::inverse(glm::lookAt(glm::vec3(0, 1.6f, 0.9f), glm::vec3(0, 0, -0.2f), glm::vec3(0, 1, 0)));
+
+    wc::ProbeSpec spec;
+    spec.name = "room";
+    spec.box.position = glm::vec3(0.0f, 1.0f, 0.0f);
+    spec.box.box_min = glm::vec3(-1.0f, 0.0f, -1.0f);
+    spec.box.box_max = glm::vec3(1.0f, 2.0f, 1.0f);
+    wc::ProbeBaker baker(scene, wc::Environment::procedural_sky());
+    wc::BakeSettings bake;
+    bake.size = 128;
+    bake.samples = 4;
+    const wc::BakedProbe probe = baker.bake(spec, bake);
+
+    const int size = 96;
+    wc::Renderer renderer(scene);
+    renderer.set_probes({probe.view(wc::EnvBrdfMode::SplitSum)}, {-1, -1, 0});
+    wc::RenderSettings settings;
+    settings.width = settings.height = size;
+    settings.mode = wc::ShadingMode::Probe;
+    wc::Frame frame;
+    renderer.render(settings, frame);
+    REQUIRE(frame.counters.probe_pixels > 0);
+
+    const wc::FrameSetup setup = wc::make_frame_setup(scene, size, size);
+    const glm::mat4 inverse = glm::inverse(setup.view_proj);
+    int bright = 0, dark = 0;
+    for (int y = 0; y < size; ++y)
+        for (int x = 0; x < size; ++x) {
+            const float nx = (float(x) + 0.5f) / size * 2.0f - 1.0f, ny = 1.0f - (float(y) + 0.5f) / size * 2.0f;
+            const glm::vec4 a = inverse * glm::vec4(nx, ny, -1.0f, 1.0f), b = inverse * glm::vec4(nx, ny, 0.0f, 1.0f);
+            const glm::vec3 from = glm::vec3(a) / a.w, dir = glm::normalize(glm::vec3(b) / b.w - from);
+            if (dir.y >= 0.0f) continue;
+            const glm::vec3 hit = from + dir * ((0.001f - from.y) / dir.y);
+            if (std::fabs(hit.x) > 0.9f || std::fabs(hit.z) > 0.9f) continue;  // not on the floor
+            const glm::vec3 r(dir.x, -dir.y, dir.z);
+            const glm::vec3 up = hit + r * ((1.999f - hit.y) / r.y);
+            const float dx = std::fabs(up.x), dz = std::fabs(up.z + 0.3f);
+            const float red = frame.rgb[(size_t(y) * size + x) * 3];
+            INFO("pixel " << x << ", " << y << " mirrors to (" << up.x << ", " << up.z << "): " << red);
+            if (dx < 0.25f && dz < 0.25f) {  // well inside the panel
+                REQUIRE(red > 0.05f);
+                ++bright;
+            } else if ((dx > 0.4f || dz > 0.4f) && std::fabs(up.x) < 0.95f && std::fabs(up.z) < 0.95f) {
+                REQUIRE(red < 0.01f);  // black ceiling, well away from the panel
+                ++dark;
+            }
+        }
+    INFO(bright << " panel pixels, " << dark << " ceiling pixels");
+    REQUIRE(bright > 50);
+    REQUIRE(dark > 50);
 }
