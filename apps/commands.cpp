@@ -171,6 +171,24 @@ void ensure_parent_folder(const std::string& file) {
     if (ec) fail(file + ": cannot create folder " + parent.string() + " (" + ec.message() + ")");
 }
 
+// Both files are staged and renamed into place only once both are written.
+std::string write_frame_files(const Frame& frame, const std::string& srgb_path, const std::string& linear_path) {
+    std::vector<std::unique_ptr<StagedImage>> staged;
+    std::string written;
+    for (const std::string* path : {&srgb_path, &linear_path}) {
+        if (path->empty()) continue;
+        ensure_parent_folder(*path);
+        staged.push_back(std::make_unique<StagedImage>(*path));
+        if (path == &srgb_path)
+            staged.back()->write_srgb(frame);
+        else
+            staged.back()->write_linear(frame);
+        written += (written.empty() ? "" : ", ") + *path;
+    }
+    for (auto& image : staged) image->commit();
+    return written;
+}
+
 std::vector<ProbeView> probe_views(const Prepared& p) {
     std::vector<ProbeView> views;
     for (const BakedProbe& probe : p.probes) views.push_back(probe.view(p.settings.env_brdf));
@@ -216,20 +234,7 @@ int run_render(const RenderOptions& o) {
     auto start = std::chrono::steady_clock::now();
     renderer.render(p.settings, frame);
     double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-    // Both files are staged and renamed into place only once both are written.
-    std::vector<std::unique_ptr<StagedImage>> staged;
-    std::string written;
-    for (const std::string* path : {&o.out, &o.linear_out}) {
-        if (path->empty()) continue;
-        ensure_parent_folder(*path);
-        staged.push_back(std::make_unique<StagedImage>(*path));
-        if (path == &o.out)
-            staged.back()->write_srgb(frame);
-        else
-            staged.back()->write_linear(frame);
-        written += (written.empty() ? "" : ", ") + *path;
-    }
-    for (auto& image : staged) image->commit();
+    const std::string written = write_frame_files(frame, o.out, o.linear_out);
     std::printf("%s: %s\n", written.empty() ? "rendered (no file written)" : ("wrote " + written).c_str(),
                 summary(frame, p.settings.time, ms).c_str());
     return 0;

@@ -67,19 +67,7 @@ int run_reference(const ReferenceOptions& o) {
 
     Frame frame;
     const ReferenceStats stats = render_reference(scene, settings, frame);
-    std::vector<std::unique_ptr<StagedImage>> staged;
-    std::string written;
-    for (const std::string* path : {&o.out, &o.linear_out}) {
-        if (path->empty()) continue;
-        ensure_parent_folder(*path);
-        staged.push_back(std::make_unique<StagedImage>(*path));
-        if (path == &o.out)
-            staged.back()->write_srgb(frame);
-        else
-            staged.back()->write_linear(frame);
-        written += (written.empty() ? "" : ", ") + *path;
-    }
-    for (auto& image : staged) image->commit();
+    const std::string written = write_frame_files(frame, o.out, o.linear_out);
     std::printf("%s: %dx%d t=%g reference spp=%dx%d %.1f ms, samples=%llu hits=%llu",
                 written.empty() ? "rendered (no file written)" : ("wrote " + written).c_str(), settings.width,
                 settings.height, settings.time, o.spp, o.spp, stats.total_ms, (unsigned long long)stats.samples,

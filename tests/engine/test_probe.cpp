@@ -293,6 +293,21 @@ TEST_CASE("probe: bake then save then load gives the same texels and SH9", "[pro
         REQUIRE(same_sh(loaded[i].irradiance, baked[i].irradiance));
         REQUIRE(loaded[i].bytes() == baked[i].bytes());
     }
+    // The loaded probe renders the baked one's image, bit for bit.
+    auto render_with = [&](const wc::BakedProbe& probe) {
+        wc::Renderer renderer(scene);
+        renderer.set_probes({probe.view(wc::EnvBrdfMode::SplitSum)}, plan.instance_probe);
+        wc::RenderSettings rs;
+        rs.width = 64;
+        rs.height = 36;
+        rs.mode = wc::ShadingMode::Probe;
+        wc::Frame frame;
+        renderer.render(rs, frame);
+        REQUIRE(frame.counters.probe_pixels > 0);
+        return frame.rgb;
+    };
+    const std::vector<float> from_bake = render_with(baked[0]), from_file = render_with(loaded[0]);
+    REQUIRE(std::memcmp(from_bake.data(), from_file.data(), from_bake.size() * sizeof(float)) == 0);
     // A single probe's own folder loads too.
     REQUIRE(wc::load_probes((fs::path(dir) / "probe0").string()).size() == 1);
     // No temporary file is left behind.
