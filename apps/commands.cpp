@@ -40,6 +40,8 @@ void add_scene_options(CLI::App& command, SceneOptions& o) {
     command.add_option("--probe-size", o.probe_size, "Probe mode: texels per cube face edge of the bake (4..2048, default 128)");
     command.add_flag("--fast-smith", o.fast_smith, "Quality: the fast Smith-GGX visibility approximation (Hammon 2017)");
     command.add_flag("--mask-filter", o.mask_filter, "Quality: filter the print edge over the pixel footprint");
+    command.add_flag("--static-per-vertex", o.static_per_vertex,
+                     "Quality: the static term n01(F_a p)^f per vertex, interpolated (spec 2.2), not per pixel");
     command.add_option("--wet-rate", o.wet_rate, "Quality: evaluate the wet mask per pixel (1) or once per 2x2 quad (2)")
         ->capture_default_str();
     command.add_option("--env-brdf", o.env_brdf,
@@ -67,6 +69,8 @@ void apply_quality_options(const SceneOptions& o, RenderSettings& settings) {
     settings.quality.mask_filter = o.mask_filter;
     if (o.wet_rate != 1 && o.wet_rate != 2) fail("--wet-rate " + std::to_string(o.wet_rate) + ": expected 1 or 2");
     settings.wet_shading_rate = o.wet_rate;
+    settings.static_per_vertex = o.static_per_vertex;
+    if (o.static_per_vertex && o.wet_rate != 1) fail("--static-per-vertex applies to the per-pixel mask only (--wet-rate 1)");
     if (o.env_brdf == "split-sum")
         settings.env_brdf = EnvBrdfMode::SplitSum;
     else if (o.env_brdf == "analytic")

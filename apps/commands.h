@@ -34,6 +34,7 @@ struct SceneOptions {
     bool fast_smith = false;
     bool mask_filter = false;
     int wet_rate = 1;
+    bool static_per_vertex = false;
     std::string env_brdf = "split-sum";
 };
 void add_scene_options(CLI::App& command, SceneOptions& options);

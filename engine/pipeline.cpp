@@ -71,6 +71,8 @@ void validate_settings(const RenderSettings& s) {
     if (!std::isfinite(s.time) || s.time < 0.0) fail("time must be a finite number >= 0");
     if (s.threads < 0) fail("threads must be >= 0 (0: all cores)");
     if (s.wet_shading_rate != 1 && s.wet_shading_rate != 2) fail("wet shading rate must be 1 or 2");
+    if (s.static_per_vertex && s.wet_shading_rate != 1)
+        fail("the static term per vertex applies to the per-pixel mask only (wet shading rate 1)");
 }
 
 void make_materials_wet(Scene& scene, const std::vector<std::string>& names) {
@@ -132,6 +134,7 @@ struct InstanceVertices {
     std::vector<glm::vec3> world_normal;
     std::vector<ScreenVertex> screen;  // valid where the outcode has no kClipBits
     std::vector<uint16_t> outcode;
+    std::vector<float> static_value;  // per vertex, wet meshes with RenderSettings::static_per_vertex
 };
 
 struct BinnedTriangle {
@@ -325,6 +328,14 @@ void Renderer::Impl::vertex_stage() {
         out.world_normal.resize(n);
         out.screen.resize(n);
         out.outcode.resize(n);
+        const Material& material = scene.materials[mesh.material];
+        if (settings.static_per_vertex && material.wet) {
+            // Object-space p, as the per-pixel term reads it (spec "Inputs").
+            out.static_value.resize(n);
+            for (size_t k = 0; k < n; ++k) out.static_value[k] = static_term(material.wet_params, mesh.positions[k]);
+        } else {
+            out.static_value.clear();
+        }
         bool posed = !mesh.posed_positions.empty();
         glm::mat4 world = posed ? glm::mat4(1.0f) : inst.world;
         // Inverse transpose in double, rescaled to a largest element of 1: shading normalizes
@@ -538,6 +549,9 @@ void Renderer::Impl::tile_stage(int tile, Frame& frame) {
             }
         }
         g.camera[0] = camera_position.x, g.camera[1] = camera_position.y, g.camera[2] = camera_position.z;
+        g.has_static = !iv.static_value.empty();
+        if (g.has_static)
+            for (int v = 0; v < 3; ++v) g.st[v] = iv.static_value[idx[v]];
         g.derivatives = scene.materials[material].base_color.texture >= 0 ||
                         (settings.quality.mask_filter && scene.materials[material].wet);
         if (simd)
@@ -671,8 +685,28 @@ void Renderer::Impl::flush_batch(TileScratch& s, const TileRegion& region, Frame
     if (mat.wet) {
         const WetParams& params = mat.wet_params;
         const WetFrame& wf = wet_frames[s.batch_material];
-        const uint64_t noise_per_point = uint64_t(params.mask_octaves) * (filter ? 3 : 1) + 2;
-        if (settings.wet_shading_rate == 2) {
+        const uint64_t noise_per_point =
+            uint64_t(params.mask_octaves) * (filter ? 3 : 1) + (settings.static_per_vertex ? 1 : 2);
+        if (settings.static_per_vertex) {
+            // The static term from the vertices: D and the moving term per pixel, then w and M.
+            if (simd)
+                mask_D_batch(params, b.u, b.v, ex.D, n);
+            else
+                for (uint32_t k = 0; k < n; ++k) ex.D[k] = mask_D(params, glm::vec2(b.u[k], b.v[k]));
+            if (profile) split(s.mask_noise_ms);
+            if (simd)
+                moving_term_batch(params, wf, b.px, b.py, b.pz, ex.w, n);
+            else
+                for (uint32_t k = 0; k < n; ++k) ex.w[k] = moving_term(params, wf, glm::vec3(b.px[k], b.py[k], b.pz[k]));
+            for (uint32_t k = 0; k < n; ++k) {
+                const float w = mask_threshold(wf.time, ex.w[k], b.st[k]);
+                ex.M[k] = filter ? mask_M_filtered(params, glm::vec2(b.u[k], b.v[k]), glm::vec2(b.dudx[k], b.dvdx[k]),
+                                                   glm::vec2(b.dudy[k], b.dvdy[k]), w)
+                                 : mask_M(ex.D[k], w);
+            }
+            if (profile) split(s.threshold_noise_ms);
+            in.mask = ex.M;
+        } else if (settings.wet_shading_rate == 2) {
             // The mask once per 2x2 quad: gather each quad's first pixel, evaluate there, share.
             const uint32_t stamp = ++s.stamp;
             uint32_t quads = 0;
@@ -916,6 +950,7 @@ void Renderer::render(const RenderSettings& settings, Frame& frame) {
         prof.brdf_ms += s.brdf_ms;
         prof.probe_ms += s.probe_ms;
     }
+    for (const InstanceVertices& v : im.vertices) total.noise_evaluations += v.static_value.size();
     frame.counters = total;
     tm.total_ms = ms_since(frame_start);
 }

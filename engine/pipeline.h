@@ -46,6 +46,10 @@ struct RenderSettings {
     // batch (the first pixel of the quad that the batch holds), shared by the quad's pixels.
     ShadeQuality quality;
     int wet_shading_rate = 1;
+    // The static term n01(F_a p)^f (spec 2.2: time-independent, "may be precomputed per
+    // vertex") evaluated once per vertex of wet meshes and interpolated, instead of per pixel.
+    // Per-pixel mask only (refused with wet_shading_rate 2).
+    bool static_per_vertex = false;
 };
 
 // Deterministic work counters of one frame (identical for any thread count).

@@ -184,6 +184,7 @@ void GatherTriangle(const wc::GatherTriangle& g, uint32_t id, const TileRegion& 
                 const auto u = VecLerp3(df, b0, b1, b2, g.uv[0][0], g.uv[1][0], g.uv[2][0]);
                 const auto v = VecLerp3(df, b0, b1, b2, g.uv[0][1], g.uv[1][1], g.uv[2][1]);
                 PackStore(df, u, mf, batch.u + k);
+                if (g.has_static) PackStore(df, VecLerp3(df, b0, b1, b2, g.st[0], g.st[1], g.st[2]), mf, batch.st + k);
                 PackStore(df, v, mf, batch.v + k);
                 PackStore(df, VecLerp3(df, b0, b1, b2, g.p[0][0], g.p[1][0], g.p[2][0]), mf, batch.px + k);
                 PackStore(df, VecLerp3(df, b0, b1, b2, g.p[0][1], g.p[1][1], g.p[2][1]), mf, batch.py + k);

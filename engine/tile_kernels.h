@@ -49,6 +49,10 @@ struct GatherTriangle {
     float wp[3][3];   // world position
     float camera[3];  // camera position, for the view vector
     bool derivatives; // compute uv derivatives (textured materials)
+    // Optional fourth attribute: the static term n01(F_a p)^f per vertex (quality option
+    // RenderSettings::static_per_vertex), interpolated into GatherBatch::st.
+    bool has_static = false;
+    float st[3] = {0, 0, 0};
 };
 
 // Structure-of-arrays batch of visible pixels. Arrays are padded so SIMD stores may write a
@@ -63,6 +67,7 @@ struct GatherBatch {
     alignas(64) float vx[kCapacity + kPad], vy[kCapacity + kPad], vz[kCapacity + kPad];
     alignas(64) float dudx[kCapacity + kPad], dvdx[kCapacity + kPad], dudy[kCapacity + kPad],
         dvdy[kCapacity + kPad];
+    alignas(64) float st[kCapacity + kPad];        // the static term, when the triangle has it
     alignas(64) uint32_t pixel[kCapacity + kPad];  // tile pixel index (block-major)
 };
 

@@ -90,6 +90,7 @@ void gather_triangle_reference(const GatherTriangle& g, uint32_t id, const TileR
                 Bary b = pixel_bary(t, fx, fy);
                 uint32_t k = batch.count++;
                 batch.u[k] = lerp3(b, g.uv[0][0], g.uv[1][0], g.uv[2][0]);
+                if (g.has_static) batch.st[k] = lerp3(b, g.st[0], g.st[1], g.st[2]);
                 batch.v[k] = lerp3(b, g.uv[0][1], g.uv[1][1], g.uv[2][1]);
                 batch.px[k] = lerp3(b, g.p[0][0], g.p[1][0], g.p[2][0]);
                 batch.py[k] = lerp3(b, g.p[0][1], g.p[1][1], g.p[2][1]);

@@ -38,6 +38,7 @@ CONFIGS = [
     ("fast-smith+wet-rate=2", ["--fast-smith", "--wet-rate", "2"]),
     ("mask-filter+fast-smith", ["--mask-filter", "--fast-smith"]),
     ("mask-filter+wet-rate=2", ["--mask-filter", "--wet-rate", "2"]),
+    ("static-per-vertex", ["--static-per-vertex"]),
     ("cheapest", ["--set", "mask_octaves=1", "--fast-smith", "--wet-rate", "2"]),
 ]
 

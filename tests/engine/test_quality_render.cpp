@@ -1,6 +1,7 @@
 // The quality options through the whole frame (README "Quality options"): each changes only
 // what it says, profiling never changes the image, and the options meant to cut aliasing bring
 // the frame closer to the supersampled reference.
+#include "engine/error.h"
 #include "engine/image_compare.h"
 #include "engine/image_io.h"
 #include "engine/pipeline.h"
@@ -17,6 +18,7 @@ namespace {
 struct Options {
     bool fast_smith = false, mask_filter = false;
     int rate = 1;
+    bool static_per_vertex = false;
     bool profile = false;
     wc::KernelPath kernels = wc::KernelPath::Simd;
     wc::ShadingMode mode = wc::ShadingMode::Analytic;
@@ -35,6 +37,7 @@ wc::Frame render(const wc::Scene& scene, int width, int height, const Options& o
     settings.quality.fast_smith = o.fast_smith;
     settings.quality.mask_filter = o.mask_filter;
     settings.wet_shading_rate = o.rate;
+    settings.static_per_vertex = o.static_per_vertex;
     wc::Frame frame;
     renderer.render(settings, frame);
     return frame;
@@ -49,12 +52,13 @@ bool same_bits(const wc::Frame& a, const wc::Frame& b) {
 TEST_CASE("quality options: profiling keeps the bits of every combination", "[quality][profile]") {
     const wc::Scene scene = wc::make_default_scene(48);
     for (wc::KernelPath kernels : {wc::KernelPath::Simd, wc::KernelPath::Reference})
-        for (int combo = 0; combo < 8; ++combo) {
+        for (int combo = 0; combo < 12; ++combo) {
             Options o;
             o.kernels = kernels;
             o.fast_smith = combo & 1;
             o.mask_filter = combo & 2;
-            o.rate = combo & 4 ? 2 : 1;
+            o.rate = (combo & 12) == 4 ? 2 : 1;
+            o.static_per_vertex = combo & 8;
             const wc::Frame plain = render(scene, 160, 96, o);
             o.profile = true;
             const wc::Frame profiled = render(scene, 160, 96, o);
@@ -117,4 +121,29 @@ TEST_CASE("quality options: the print-edge filter brings the frame closer to the
     const double filtered = wc::psnr_srgb8(ref8, wc::frame_to_srgb8(render(scene, w, h, o)));
     INFO("PSNR vs reference: hard edge " << hard << " dB, filtered " << filtered << " dB");
     REQUIRE(filtered > hard);
+}
+
+TEST_CASE("quality options: the static term per vertex is interpolated and close to per pixel", "[quality]") {
+    const wc::Scene scene = wc::make_default_scene(48);
+    Options o;
+    const wc::Frame per_pixel = render(scene, 200, 120, o);
+    o.static_per_vertex = true;
+    const wc::Frame per_vertex = render(scene, 200, 120, o);
+    o.kernels = wc::KernelPath::Reference;
+    const wc::Frame per_vertex_reference = render(scene, 200, 120, o);
+    REQUIRE_FALSE(same_bits(per_pixel, per_vertex));
+    // The SIMD and scalar paths compute the same D, moving term and w from the same
+    // interpolated static term: the same mask, so the same wet share.
+    REQUIRE(per_vertex.counters.wet_pixels == per_vertex_reference.counters.wet_pixels);
+    // One noise evaluation per vertex of the wet mesh instead of one per wet pixel.
+    const uint64_t cloth_vertices = 49 * 49;
+    REQUIRE(per_vertex.counters.noise_evaluations ==
+            per_pixel.counters.noise_evaluations - per_pixel.counters.wet_material_pixels + cloth_vertices);
+    const double psnr = wc::psnr_srgb8(wc::frame_to_srgb8(per_pixel), wc::frame_to_srgb8(per_vertex));
+    INFO("static term per vertex vs per pixel: " << psnr << " dB");
+    REQUIRE(psnr > 30.0);
+    wc::RenderSettings bad;
+    bad.static_per_vertex = true;
+    bad.wet_shading_rate = 2;
+    REQUIRE_THROWS_AS(wc::validate_settings(bad), wc::Error);
 }
