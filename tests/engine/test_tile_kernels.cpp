@@ -72,6 +72,8 @@ RandomTriangles make_triangles(int count, uint32_t seed) {
         }
         g.camera[0] = 0.5f, g.camera[1] = 2.0f, g.camera[2] = 7.0f;
         g.derivatives = k % 2 == 0;
+        g.has_static = k % 3 == 0;
+        for (int v = 0; v < 3; ++v) g.st[v] = unit(rng);
     }
     return out;
 }
@@ -144,6 +146,7 @@ TEST_CASE("SIMD visibility and gather equal the scalar references bit for bit on
             // Derivatives are only written for triangles that ask for them; compare those slots.
             for (uint32_t k = 0; k < n; ++k) {
                 uint32_t id = ref.ids[b.pixel[k]];
+                if (tris.gather[id].has_static) REQUIRE(std::memcmp(&a.st[k], &b.st[k], 4) == 0);
                 if (!tris.gather[id].derivatives) continue;
                 REQUIRE(std::memcmp(&a.dudx[k], &b.dudx[k], 4) == 0);
                 REQUIRE(std::memcmp(&a.dvdy[k], &b.dvdy[k], 4) == 0);
