@@ -4,6 +4,7 @@
 // and its error against a supersampled hard mask on a strip across prints), SIMD against the
 // scalar references with each option on every target, and finite outputs for hostile input.
 #include <catch2/catch.hpp>
+#include "tests/material/simd_support.h"
 
 #include <algorithm>
 #include <cmath>
@@ -100,29 +101,8 @@ struct Outputs {
     }
 };
 
-wc::AnalyticLighting lights(int count) {
-    wc::AnalyticLighting lighting;
-    lighting.light_count = count;
-    std::mt19937 rng(99);
-    std::uniform_real_distribution<float> d(-1.0f, 1.0f), e(0.0f, 3.0f);
-    for (int i = 0; i < wc::kMaxDirectionalLights; ++i) {
-        glm::vec3 l(d(rng), d(rng) + 0.7f, d(rng));
-        l /= std::sqrt(l.x * l.x + l.y * l.y + l.z * l.z);
-        lighting.to_light[i] = l;
-        lighting.irradiance[i] = glm::vec3(e(rng), e(rng), e(rng));
-    }
-    lighting.ambient_radiance = glm::vec3(0.18f, 0.20f, 0.24f);
-    return lighting;
-}
 
-template <class Fn>
-void for_each_target(Fn&& fn) {
-    for (const wc::SimdTarget& t : wc::supported_simd_targets()) {
-        const wc::ScopedSimdTarget scope(t);
-        INFO("target " << t.name);
-        fn();
-    }
-}
+using wc::test::for_each_target;
 
 constexpr wc::ShadeQuality kFast{true, false};
 constexpr wc::ShadeQuality kFilter{false, true};
@@ -165,7 +145,7 @@ TEST_CASE("fast Smith-GGX radiance stays within the V bound of the exact radianc
     // L = (k_d C / pi + k_s D V F) n.l E + L_a C with every term non-negative: the fast V can
     // only lower L, by at most the factor 1/sqrt(2) of V.
     const Batch batch(4000, 11, false);
-    const wc::AnalyticLighting lighting = lights(3);
+    const wc::AnalyticLighting lighting = wc::test::random_lights(3);
     for (float roughness : {0.0f, 0.15f, 0.5f, 0.9f, 1.0f}) {
         wc::DryParams params;
         params.roughness = roughness;
@@ -196,7 +176,7 @@ TEST_CASE("shade batches in SIMD with fast_smith give the scalar bits on every t
     wet.f = 1.5f;  // powf per lane: the mask is bit-exact, so every output is
     for (int light_count : {0, 1, 8})
         for_each_target([&] {
-            const wc::AnalyticLighting lighting = lights(light_count);
+            const wc::AnalyticLighting lighting = wc::test::random_lights(light_count);
             const wc::WetFrame frame = wc::make_wet_frame(wet, 0.4);
             for (size_t n : {size_t(0), size_t(1), size_t(7), size_t(17), size_t(33), size_t(257), size_t(1100)})
                 for (size_t shift : {size_t(0), size_t(1)}) {
@@ -281,7 +261,7 @@ TEST_CASE("filtered M stays in 0 to 1-D and equals the hard M for zero derivativ
     const Batch batch(700, 6, false);
     std::vector<float> zeros(batch.n + 3, 0.0f);
     const wc::WetFrame frame = wc::make_wet_frame(params, 0.3);
-    const wc::AnalyticLighting lighting = lights(2);
+    const wc::AnalyticLighting lighting = wc::test::random_lights(2);
     const auto zero_derivatives = [&] {
         wc::ShadeInputs in = batch.inputs(0, batch.n, kFilter);
         in.dudx = in.dvdx = in.dudy = in.dvdy = zeros.data();
@@ -361,7 +341,7 @@ TEST_CASE("shade_wet_batch_simd with mask_filter follows shade_wet_batch on ever
             for (double t : {0.0, 0.3, 0.6})
                 for_each_target([&] {
                     const wc::WetFrame frame = wc::make_wet_frame(params, t);
-                    const wc::AnalyticLighting lighting = lights(2);
+                    const wc::AnalyticLighting lighting = wc::test::random_lights(2);
                     for (size_t n : {size_t(1), size_t(7), size_t(31), size_t(257), size_t(2000)})
                         for (size_t shift : {size_t(0), size_t(3)}) {
                             if (n + shift > batch.n + 3) continue;
@@ -393,7 +373,7 @@ TEST_CASE("quality options keep every output finite for hostile input", "[qualit
     const Batch batch(2300, 9);
     wc::WetParams params;
     params.roughness_wet = 0.0f;
-    const wc::AnalyticLighting lighting = lights(3);
+    const wc::AnalyticLighting lighting = wc::test::random_lights(3);
     for (double t : {0.0, 0.3, 1e30})
         for (const wc::ShadeQuality quality : {kFast, kFilter, kBoth}) {
             const wc::WetFrame frame = wc::make_wet_frame(params, t);

@@ -3,6 +3,7 @@
 // edges (the static term's stated 1-ulp budget for f = 2); odd counts, misaligned pointers,
 // degenerate and non-finite normals and view vectors, 0 to 8 lights.
 #include <catch2/catch.hpp>
+#include "tests/material/simd_support.h"
 
 #include <cmath>
 #include <limits>
@@ -83,29 +84,8 @@ struct Outputs {
     }
 };
 
-wc::AnalyticLighting lights(int count) {
-    wc::AnalyticLighting lighting;
-    lighting.light_count = count;
-    std::mt19937 rng(99);
-    std::uniform_real_distribution<float> d(-1.0f, 1.0f), e(0.0f, 3.0f);
-    for (int i = 0; i < wc::kMaxDirectionalLights; ++i) {
-        glm::vec3 l(d(rng), d(rng) + 0.7f, d(rng));
-        l /= std::sqrt(l.x * l.x + l.y * l.y + l.z * l.z);
-        lighting.to_light[i] = l;
-        lighting.irradiance[i] = glm::vec3(e(rng), e(rng), e(rng));
-    }
-    lighting.ambient_radiance = glm::vec3(0.18f, 0.20f, 0.24f);
-    return lighting;
-}
 
-template <class Fn>
-void for_each_target(Fn&& fn) {
-    for (const wc::SimdTarget& t : wc::supported_simd_targets()) {
-        const wc::ScopedSimdTarget scope(t);
-        INFO("target " << t.name);
-        fn();
-    }
-}
+using wc::test::for_each_target;
 
 }  // namespace
 
@@ -120,7 +100,7 @@ TEST_CASE("shade_dry_batch_simd is bit-exact to shade_dry_batch", "[shade_simd]"
     for (const wc::DryParams& params : params_set)
         for (int light_count : {0, 1, 3, 8, 11, -2})
             for_each_target([&] {
-                const wc::AnalyticLighting lighting = lights(light_count);
+                const wc::AnalyticLighting lighting = wc::test::random_lights(light_count);
                 for (size_t n : {0, 1, 5, 16, 17, 33, 1000})
                     for (size_t shift : {0, 1}) {
                         INFO("lights " << light_count << " n " << n << " shift " << shift);
@@ -150,7 +130,7 @@ TEST_CASE("shade_wet_batch_simd is bit-exact to shade_wet_batch where the mask a
             for (int light_count : {0, 2, 8})
                 for_each_target([&] {
                     const wc::WetFrame frame = wc::make_wet_frame(params, t);
-                    const wc::AnalyticLighting lighting = lights(light_count);
+                    const wc::AnalyticLighting lighting = wc::test::random_lights(light_count);
                     for (size_t n : {size_t(0), size_t(1), size_t(7), size_t(31), size_t(257), size_t(3000)})
                         for (size_t shift : {0, 3}) {
                             if (n + shift > batch.n + kGuard) continue;
@@ -184,7 +164,7 @@ TEST_CASE("shade batches in SIMD give no NaN for degenerate input", "[shade_simd
     const Batch batch(2000, 3);
     const wc::WetParams params;
     const wc::WetFrame frame = wc::make_wet_frame(params, 0.4);
-    const wc::AnalyticLighting lighting = lights(3);
+    const wc::AnalyticLighting lighting = wc::test::random_lights(3);
     for_each_target([&] {
         Outputs wet(batch.n, 0), dry(batch.n, 0);
         wc::shade_wet_batch_simd(params, frame, lighting, batch.inputs(0, batch.n), wet.view(true));

@@ -2,6 +2,7 @@
 // target: D, the moving term, the threshold arithmetic and M bit-exact; the static term with
 // f = 2 within its stated 1-ulp budget (x * x against glibc's powf(x, 2)), other f bit-exact.
 #include <catch2/catch.hpp>
+#include "tests/material/simd_support.h"
 
 #include <cmath>
 #include <cstdint>
@@ -35,14 +36,7 @@ Batch random_batch(uint32_t seed, size_t n) {
     return b;
 }
 
-template <class Fn>
-void for_each_target(Fn&& fn) {
-    for (const wc::SimdTarget& t : wc::supported_simd_targets()) {
-        const wc::ScopedSimdTarget scope(t);
-        INFO("target " << t.name);
-        fn();
-    }
-}
+using wc::test::for_each_target;
 
 // Distance in units in the last place between two finite floats of the same sign.
 int64_t ulp_distance(float a, float b) {
