@@ -175,6 +175,16 @@ void ensure_parent_folder(const std::string& file) {
     if (ec) fail(file + ": cannot create folder " + parent.string() + " (" + ec.message() + ")");
 }
 
+void check_frame_files(const std::string& srgb_path, const std::string& linear_path) {
+    if (!srgb_path.empty()) check_image_path(srgb_path);
+    if (!linear_path.empty()) check_image_path(linear_path);
+    if (!srgb_path.empty() && !linear_path.empty()) {
+        std::error_code ec1, ec2;
+        if (std::filesystem::weakly_canonical(srgb_path, ec1) == std::filesystem::weakly_canonical(linear_path, ec2))
+            fail("--out and --linear-out name the same file " + srgb_path);
+    }
+}
+
 // Both files are staged and renamed into place only once both are written.
 std::string write_frame_files(const Frame& frame, const std::string& srgb_path, const std::string& linear_path) {
     std::vector<std::unique_ptr<StagedImage>> staged;
@@ -221,13 +231,7 @@ std::string summary(const Frame& f, double t, double ms) {
 int run_render(const RenderOptions& o) {
     if (o.time) check_time("--time", *o.time);
     // Refuse unwritable outputs before any work or any folder is made.
-    if (!o.out.empty()) check_image_path(o.out);
-    if (!o.linear_out.empty()) check_image_path(o.linear_out);
-    if (!o.out.empty() && !o.linear_out.empty()) {
-        std::error_code ec1, ec2;
-        if (std::filesystem::weakly_canonical(o.out, ec1) == std::filesystem::weakly_canonical(o.linear_out, ec2))
-            fail("--out and --linear-out name the same file " + o.out);
-    }
+    check_frame_files(o.out, o.linear_out);
     Prepared p = prepare(o.scene);
     if (o.time) p.settings.time = *o.time;
     setup_probes(p, o.scene, p.settings.time);

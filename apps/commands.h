@@ -54,6 +54,9 @@ void attach_probes(const Prepared& prepared, Renderer& renderer);
 std::vector<ProbeView> probe_views(const Prepared& prepared);
 // Creates the folder an output file goes in; wc::Error naming the file when it cannot.
 void ensure_parent_folder(const std::string& file);
+// Refuses, before any work, output paths OIIO cannot write or --out and --linear-out naming
+// the same file (empty paths skipped).
+void check_frame_files(const std::string& srgb_path, const std::string& linear_path);
 // Writes the frame as 8-bit sRGB and/or linear float (empty paths skipped), both staged and
 // committed together; returns the paths written, comma-separated.
 std::string write_frame_files(const Frame& frame, const std::string& srgb_path, const std::string& linear_path);

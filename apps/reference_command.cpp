@@ -43,13 +43,7 @@ void add_compare_command(CLI::App& app, CompareOptions& o) {
 int run_reference(const ReferenceOptions& o) {
     if (o.time && (!std::isfinite(*o.time) || *o.time < 0.0)) fail("--time: time must be a finite number >= 0");
     if (o.spp < 1 || o.spp > 64) fail("--spp " + std::to_string(o.spp) + ": must be 1..64 (N x N samples)");
-    if (!o.out.empty()) check_image_path(o.out);
-    if (!o.linear_out.empty()) check_image_path(o.linear_out);
-    if (!o.out.empty() && !o.linear_out.empty()) {
-        std::error_code ec1, ec2;
-        if (std::filesystem::weakly_canonical(o.out, ec1) == std::filesystem::weakly_canonical(o.linear_out, ec2))
-            fail("--out and --linear-out name the same file " + o.out);
-    }
+    check_frame_files(o.out, o.linear_out);
     // The scene options as every command reads them; the reference has one kernel path, no
     // probes and no quality options (it is the yardstick those are measured against).
     Prepared prepared = prepare(o.scene);
