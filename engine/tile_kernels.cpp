@@ -149,6 +149,10 @@ HWY_INLINE VF VecLerp3(DF df, VF b0, VF b1, VF b2, float a0, float a1, float a2)
     return hn::Add(hn::Add(hn::Mul(b0, hn::Set(df, a0)), hn::Mul(b1, hn::Set(df, a1))), hn::Mul(b2, hn::Set(df, a2)));
 }
 
+// Two passes: first the visible pixels' indices are packed into batch.pixel (per block, so the
+// helper tally sees each block's mask), then the attributes are evaluated over that packed list
+// in full vectors. A triangle of a few pixels spread over several blocks and rows then costs one
+// vector of interpolation rather than one per row pair and block it touches.
 void GatherTriangle(const wc::GatherTriangle& g, uint32_t id, const TileRegion& tile, const uint32_t* ids,
                     GatherBatch& batch, GatherCounts& counts) {
     const hn::ScalableTag<int32_t> di;
@@ -158,15 +162,14 @@ void GatherTriangle(const wc::GatherTriangle& g, uint32_t id, const TileRegion& 
     const detail::LocalBounds lb = detail::local_bounds(t, tile);
     if (lb.empty()) return;
     const auto iota = hn::Iota(di, 0);
-    const auto seven = hn::Set(di, 7);
     const auto id_v = hn::Set(di, int32_t(id));
-    const auto one = hn::Set(df, 1.0f);
+    const uint32_t first = batch.count;
+    int32_t* pixel = reinterpret_cast<int32_t*>(batch.pixel);
+    uint32_t end = first;
     for (int by = lb.ly0 >> 3; by <= lb.ly1 >> 3; ++by)
         for (int bx = lb.lx0 >> 3; bx <= lb.lx1 >> 3; ++bx) {
             const int block = by * kBlocksPerTile + bx;
             const int32_t* iblock = reinterpret_cast<const int32_t*>(ids) + block * 64;
-            const auto ox = hn::Set(di, tile.x0 + bx * kBlockSize - t.min_x);
-            const auto oy = hn::Set(di, tile.y0 + by * kBlockSize - t.min_y);
             uint64_t visible = 0;
             const size_t row_first = size_t(std::max(lb.ly0 - by * kBlockSize, 0));
             const size_t row_last = size_t(std::min(lb.ly1 - by * kBlockSize, kBlockSize - 1));
@@ -174,44 +177,54 @@ void GatherTriangle(const wc::GatherTriangle& g, uint32_t id, const TileRegion& 
                 const auto m = hn::Eq(hn::LoadU(di, iblock + j), id_v);
                 if (hn::AllFalse(di, m)) continue;
                 visible |= mask_bits(di, m) << j;
-                const auto p = hn::Add(iota, hn::Set(di, int32_t(j)));
-                const auto fx = hn::ConvertTo(df, hn::Add(ox, hn::And(p, seven)));
-                const auto fy = hn::ConvertTo(df, hn::Add(oy, hn::ShiftRight<3>(p)));
-                hn::Vec<decltype(df)> b0, b1, b2;
-                VecBary(df, t, fx, fy, b0, b1, b2);
-                const auto mf = hn::RebindMask(df, m);
-                const uint32_t k = batch.count;
-                const auto u = VecLerp3(df, b0, b1, b2, g.uv[0][0], g.uv[1][0], g.uv[2][0]);
-                const auto v = VecLerp3(df, b0, b1, b2, g.uv[0][1], g.uv[1][1], g.uv[2][1]);
-                PackStore(df, u, mf, batch.u + k);
-                if (g.has_static) PackStore(df, VecLerp3(df, b0, b1, b2, g.st[0], g.st[1], g.st[2]), mf, batch.st + k);
-                PackStore(df, v, mf, batch.v + k);
-                PackStore(df, VecLerp3(df, b0, b1, b2, g.p[0][0], g.p[1][0], g.p[2][0]), mf, batch.px + k);
-                PackStore(df, VecLerp3(df, b0, b1, b2, g.p[0][1], g.p[1][1], g.p[2][1]), mf, batch.py + k);
-                PackStore(df, VecLerp3(df, b0, b1, b2, g.p[0][2], g.p[1][2], g.p[2][2]), mf, batch.pz + k);
-                PackStore(df, VecLerp3(df, b0, b1, b2, g.n[0][0], g.n[1][0], g.n[2][0]), mf, batch.nx + k);
-                PackStore(df, VecLerp3(df, b0, b1, b2, g.n[0][1], g.n[1][1], g.n[2][1]), mf, batch.ny + k);
-                PackStore(df, VecLerp3(df, b0, b1, b2, g.n[0][2], g.n[1][2], g.n[2][2]), mf, batch.nz + k);
-                PackStore(df, hn::Sub(hn::Set(df, g.camera[0]), VecLerp3(df, b0, b1, b2, g.wp[0][0], g.wp[1][0], g.wp[2][0])), mf, batch.vx + k);
-                PackStore(df, hn::Sub(hn::Set(df, g.camera[1]), VecLerp3(df, b0, b1, b2, g.wp[0][1], g.wp[1][1], g.wp[2][1])), mf, batch.vy + k);
-                PackStore(df, hn::Sub(hn::Set(df, g.camera[2]), VecLerp3(df, b0, b1, b2, g.wp[0][2], g.wp[1][2], g.wp[2][2])), mf, batch.vz + k);
-                if (g.derivatives) {
-                    hn::Vec<decltype(df)> x0, x1, x2, y0, y1, y2;
-                    VecBary(df, t, hn::Add(fx, one), fy, x0, x1, x2);
-                    VecBary(df, t, fx, hn::Add(fy, one), y0, y1, y2);
-                    PackStore(df, hn::Sub(VecLerp3(df, x0, x1, x2, g.uv[0][0], g.uv[1][0], g.uv[2][0]), u), mf, batch.dudx + k);
-                    PackStore(df, hn::Sub(VecLerp3(df, x0, x1, x2, g.uv[0][1], g.uv[1][1], g.uv[2][1]), v), mf, batch.dvdx + k);
-                    PackStore(df, hn::Sub(VecLerp3(df, y0, y1, y2, g.uv[0][0], g.uv[1][0], g.uv[2][0]), u), mf, batch.dudy + k);
-                    PackStore(df, hn::Sub(VecLerp3(df, y0, y1, y2, g.uv[0][1], g.uv[1][1], g.uv[2][1]), v), mf, batch.dvdy + k);
-                }
-                PackStore(di, hn::Add(p, hn::Set(di, block * 64)), m, reinterpret_cast<int32_t*>(batch.pixel) + k);
-                batch.count += uint32_t(hn::CountTrue(di, m));
+                PackStore(di, hn::Add(iota, hn::Set(di, int32_t(block * 64 + j))), m, pixel + end);
+                end += uint32_t(hn::CountTrue(di, m));
             }
             const int n = std::popcount(visible);
             counts.shaded += n;
             counts.helpers += 4 * detail::quads_touched(visible) - n;
-            if (counts.block_helpers) counts.block_helpers[by * kBlocksPerTile + bx] += uint32_t(4 * detail::quads_touched(visible) - n);
+            if (counts.block_helpers) counts.block_helpers[block] += uint32_t(4 * detail::quads_touched(visible) - n);
         }
+    batch.count = end;
+    if (end == first) return;
+    // The packed pixels' offsets from the triangle's corner (the reference's fx, fy: exact
+    // integers, so the same floats). Lanes past `end` compute on stale indices into the padding.
+    const auto seven = hn::Set(di, 7);
+    const auto one = hn::Set(df, 1.0f);
+    const auto ox = hn::Set(di, tile.x0 - t.min_x), oy = hn::Set(di, tile.y0 - t.min_y);
+    for (uint32_t k = first; k < end; k += uint32_t(N)) {
+        const auto p = hn::LoadU(di, pixel + k);
+        const auto block = hn::ShiftRight<6>(p);
+        const auto lx = hn::Add(hn::ShiftLeft<3>(hn::And(block, seven)), hn::And(p, seven));
+        const auto ly = hn::Add(hn::ShiftLeft<3>(hn::ShiftRight<3>(block)), hn::And(hn::ShiftRight<3>(p), seven));
+        const auto fx = hn::ConvertTo(df, hn::Add(ox, lx));
+        const auto fy = hn::ConvertTo(df, hn::Add(oy, ly));
+        hn::Vec<decltype(df)> b0, b1, b2;
+        VecBary(df, t, fx, fy, b0, b1, b2);
+        const auto u = VecLerp3(df, b0, b1, b2, g.uv[0][0], g.uv[1][0], g.uv[2][0]);
+        const auto v = VecLerp3(df, b0, b1, b2, g.uv[0][1], g.uv[1][1], g.uv[2][1]);
+        hn::StoreU(u, df, batch.u + k);
+        hn::StoreU(v, df, batch.v + k);
+        if (g.has_static) hn::StoreU(VecLerp3(df, b0, b1, b2, g.st[0], g.st[1], g.st[2]), df, batch.st + k);
+        hn::StoreU(VecLerp3(df, b0, b1, b2, g.p[0][0], g.p[1][0], g.p[2][0]), df, batch.px + k);
+        hn::StoreU(VecLerp3(df, b0, b1, b2, g.p[0][1], g.p[1][1], g.p[2][1]), df, batch.py + k);
+        hn::StoreU(VecLerp3(df, b0, b1, b2, g.p[0][2], g.p[1][2], g.p[2][2]), df, batch.pz + k);
+        hn::StoreU(VecLerp3(df, b0, b1, b2, g.n[0][0], g.n[1][0], g.n[2][0]), df, batch.nx + k);
+        hn::StoreU(VecLerp3(df, b0, b1, b2, g.n[0][1], g.n[1][1], g.n[2][1]), df, batch.ny + k);
+        hn::StoreU(VecLerp3(df, b0, b1, b2, g.n[0][2], g.n[1][2], g.n[2][2]), df, batch.nz + k);
+        hn::StoreU(hn::Sub(hn::Set(df, g.camera[0]), VecLerp3(df, b0, b1, b2, g.wp[0][0], g.wp[1][0], g.wp[2][0])), df, batch.vx + k);
+        hn::StoreU(hn::Sub(hn::Set(df, g.camera[1]), VecLerp3(df, b0, b1, b2, g.wp[0][1], g.wp[1][1], g.wp[2][1])), df, batch.vy + k);
+        hn::StoreU(hn::Sub(hn::Set(df, g.camera[2]), VecLerp3(df, b0, b1, b2, g.wp[0][2], g.wp[1][2], g.wp[2][2])), df, batch.vz + k);
+        if (g.derivatives) {
+            hn::Vec<decltype(df)> x0, x1, x2, y0, y1, y2;
+            VecBary(df, t, hn::Add(fx, one), fy, x0, x1, x2);
+            VecBary(df, t, fx, hn::Add(fy, one), y0, y1, y2);
+            hn::StoreU(hn::Sub(VecLerp3(df, x0, x1, x2, g.uv[0][0], g.uv[1][0], g.uv[2][0]), u), df, batch.dudx + k);
+            hn::StoreU(hn::Sub(VecLerp3(df, x0, x1, x2, g.uv[0][1], g.uv[1][1], g.uv[2][1]), v), df, batch.dvdx + k);
+            hn::StoreU(hn::Sub(VecLerp3(df, y0, y1, y2, g.uv[0][0], g.uv[1][0], g.uv[2][0]), u), df, batch.dudy + k);
+            hn::StoreU(hn::Sub(VecLerp3(df, y0, y1, y2, g.uv[0][1], g.uv[1][1], g.uv[2][1]), v), df, batch.dvdy + k);
+        }
+    }
 }
 
 }  // namespace HWY_NAMESPACE
