@@ -154,6 +154,9 @@ struct Chunk {
 struct TileScratch {
     alignas(64) float depth[kTilePixels];
     alignas(64) uint32_t ids[kTilePixels];  // index into the tile's bin list, or kNoTriangle
+    // The tile's shaded colours (block-major, as ids): batches land here, and one pass per tile
+    // writes them and the background into the framebuffer's rows.
+    alignas(64) float color_r[kTilePixels], color_g[kTilePixels], color_b[kTilePixels];
     std::vector<uint8_t> seen;              // per bin entry: owns at least one visible pixel
     std::unique_ptr<GatherBatch> batch = std::make_unique<GatherBatch>();
     int batch_material = -1;
@@ -495,6 +498,12 @@ void Renderer::Impl::tile_stage(int tile, Frame& frame) {
         rc.block_covered = s.block_covered;
     }
     for (uint32_t k = 0; k < count; ++k) {
+        // The bin's triangles lie in their chunks' arrays, not in bin order: fetch ahead.
+        if (k + 8 < count) {
+            __builtin_prefetch(&bin[k + 8]->setup);
+            __builtin_prefetch(reinterpret_cast<const char*>(&bin[k + 8]->setup) + 64);
+            __builtin_prefetch(reinterpret_cast<const char*>(&bin[k + 8]->setup) + 128);
+        }
         if (simd)
             raster_triangle(bin[k]->setup, k, region, s.depth, s.ids, rc);
         else
@@ -581,33 +590,20 @@ void Renderer::Impl::tile_stage(int tile, Frame& frame) {
         if (visible == 0) spread_over_tile(region, gather_ms, frame);
     }
 
-    // Where nothing was drawn: the flat ambient colour.
+    // The tile's colours into the framebuffer, and where nothing was drawn the flat ambient
+    // colour: one pass over the tile's rows.
     auto w_start = Clock::now();
-    const glm::vec3 background = lighting.ambient_radiance;
-    uint64_t background_pixels = 0;
-    for (int ly = 0; ly < region.height; ++ly) {
-        float* row = &frame.rgb[(size_t(region.y0 + ly) * settings.width + region.x0) * 3];
-        for (int lx = 0; lx < region.width; ++lx)
-            if (s.ids[tile_pixel_index(lx, ly)] == kNoTriangle) {
-                row[3 * lx + 0] = background.r;
-                row[3 * lx + 1] = background.g;
-                row[3 * lx + 2] = background.b;
-                ++background_pixels;
-            }
-    }
-    s.counters.framebuffer_bytes += background_pixels * 3 * sizeof(float);
-    const double background_ms = ms_since(w_start);
-    s.write_ms += background_ms;
-    if (profile && background_pixels == 0) spread_over_tile(region, background_ms, frame);
-    if (profile && background_pixels > 0) {
-        // The background pass's time, spread evenly over the pixels it wrote.
-        const float ns = float(background_ms * 1e6 / double(background_pixels));
-        for (int ly = 0; ly < region.height; ++ly)
-            for (int lx = 0; lx < region.width; ++lx)
-                if (s.ids[tile_pixel_index(lx, ly)] == kNoTriangle)
-                    frame.profile.blocks[size_t((region.y0 + ly) >> 3) * frame.profile.blocks_x + ((region.x0 + lx) >> 3)]
-                        .time_ns += ns;
-    }
+    const float background[3] = {lighting.ambient_radiance.r, lighting.ambient_radiance.g,
+                                 lighting.ambient_radiance.b};
+    if (simd)
+        resolve_tile(region, s.ids, s.color_r, s.color_g, s.color_b, background, frame.rgb.data(), settings.width);
+    else
+        resolve_tile_reference(region, s.ids, s.color_r, s.color_g, s.color_b, background, frame.rgb.data(),
+                               settings.width);
+    s.counters.framebuffer_bytes += uint64_t(region.width) * region.height * 3 * sizeof(float);
+    const double resolve_ms = ms_since(w_start);
+    s.write_ms += resolve_ms;
+    if (profile) spread_over_tile(region, resolve_ms, frame);
 }
 
 void Renderer::Impl::profile_tile_raster(TileScratch& s, const TileRegion& region, double raster_ms,
@@ -828,24 +824,22 @@ void Renderer::Impl::flush_batch(TileScratch& s, const TileRegion& region, Frame
     s.shade_ms += shade_ms;
 
     auto w_start = Clock::now();
-    const bool wetmask = settings.mode == ShadingMode::WetMask;
-    for (uint32_t k = 0; k < n; ++k) {
-        const uint32_t p = b.pixel[k];
-        const int block = int(p >> 6), lx = (block % kBlocksPerTile) * kBlockSize + int(p & 7),
-                  ly = (block / kBlocksPerTile) * kBlockSize + int((p >> 3) & 7);
-        float* px = &frame.rgb[(size_t(region.y0 + ly) * settings.width + region.x0 + lx) * 3];
-        if (wetmask) {
+    if (settings.mode == ShadingMode::WetMask) {
+        for (uint32_t k = 0; k < n; ++k) {
+            const uint32_t p = b.pixel[k];
             const float m = mat.wet ? sh.mask[k] : 0.0f;
-            px[0] = m > 0.0f ? 1.0f : 0.0f;
-            px[1] = m;
-            px[2] = 0.0f;
-        } else {
-            px[0] = sh.r[k];
-            px[1] = sh.g[k];
-            px[2] = sh.b[k];
+            s.color_r[p] = m > 0.0f ? 1.0f : 0.0f;
+            s.color_g[p] = m;
+            s.color_b[p] = 0.0f;
+        }
+    } else {
+        for (uint32_t k = 0; k < n; ++k) {
+            const uint32_t p = b.pixel[k];
+            s.color_r[p] = sh.r[k];
+            s.color_g[p] = sh.g[k];
+            s.color_b[p] = sh.b[k];
         }
     }
-    s.counters.framebuffer_bytes += uint64_t(n) * 3 * sizeof(float);
     const double write_ms = ms_since(w_start);
     s.write_ms += write_ms;
     if (profile) {

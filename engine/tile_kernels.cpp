@@ -227,6 +227,35 @@ void GatherTriangle(const wc::GatherTriangle& g, uint32_t id, const TileRegion& 
     }
 }
 
+// Each block row's 8 pixels are contiguous in the planes: blend with the background, then one
+// interleaved store per vector into the framebuffer row.
+void ResolveTile(const TileRegion& tile, const uint32_t* ids, const float* r, const float* g, const float* b,
+                 const float background[3], float* frame_rgb, int frame_width) {
+    const hn::CappedTag<float, 8> df;
+    const hn::RebindToSigned<decltype(df)> di;
+    const int N = int(hn::Lanes(df));
+    const auto none = hn::Set(di, int32_t(kNoTriangle));
+    const auto bg_r = hn::Set(df, background[0]), bg_g = hn::Set(df, background[1]), bg_b = hn::Set(df, background[2]);
+    for (int ly = 0; ly < tile.height; ++ly) {
+        float* row = frame_rgb + (size_t(tile.y0 + ly) * size_t(frame_width) + size_t(tile.x0)) * 3;
+        int lx = 0;
+        for (; lx + N <= tile.width; lx += N) {
+            const int p = tile_pixel_index(lx, ly);  // N <= 8 lanes stay in one block row
+            const auto empty = hn::RebindMask(df, hn::Eq(hn::LoadU(di, reinterpret_cast<const int32_t*>(ids) + p), none));
+            hn::StoreInterleaved3(hn::IfThenElse(empty, bg_r, hn::LoadU(df, r + p)),
+                                  hn::IfThenElse(empty, bg_g, hn::LoadU(df, g + p)),
+                                  hn::IfThenElse(empty, bg_b, hn::LoadU(df, b + p)), df, row + 3 * lx);
+        }
+        for (; lx < tile.width; ++lx) {
+            const int p = tile_pixel_index(lx, ly);
+            const bool drawn = ids[p] != kNoTriangle;
+            row[3 * lx + 0] = drawn ? r[p] : background[0];
+            row[3 * lx + 1] = drawn ? g[p] : background[1];
+            row[3 * lx + 2] = drawn ? b[p] : background[2];
+        }
+    }
+}
+
 }  // namespace HWY_NAMESPACE
 }  // namespace wc
 HWY_AFTER_NAMESPACE();
@@ -235,6 +264,12 @@ HWY_AFTER_NAMESPACE();
 namespace wc {
 HWY_EXPORT(RasterTriangle);
 HWY_EXPORT(GatherTriangle);
+HWY_EXPORT(ResolveTile);
+
+void resolve_tile(const TileRegion& tile, const uint32_t* ids, const float* r, const float* g, const float* b,
+                  const float background[3], float* frame_rgb, int frame_width) {
+    HWY_DYNAMIC_DISPATCH(ResolveTile)(tile, ids, r, g, b, background, frame_rgb, frame_width);
+}
 
 void raster_triangle(const SetupTriangle& tri, uint32_t id, const TileRegion& tile, float* depth, uint32_t* ids,
                      RasterCounts& counts) {

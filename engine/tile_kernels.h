@@ -85,6 +85,13 @@ void gather_triangle_reference(const GatherTriangle& tri, uint32_t id, const Til
 void gather_triangle(const GatherTriangle& tri, uint32_t id, const TileRegion& tile, const uint32_t* ids,
                      GatherBatch& batch, GatherCounts& counts);
 
+// Writes the tile's colours (block-major planes, as ids) into the rows of a linear RGB
+// framebuffer `frame_width` pixels wide, and `background` where ids holds kNoTriangle.
+void resolve_tile_reference(const TileRegion& tile, const uint32_t* ids, const float* r, const float* g,
+                            const float* b, const float background[3], float* frame_rgb, int frame_width);
+void resolve_tile(const TileRegion& tile, const uint32_t* ids, const float* r, const float* g, const float* b,
+                  const float background[3], float* frame_rgb, int frame_width);
+
 // Number of pixels of the triangle's bounds inside the tile (an upper bound of what it appends).
 uint32_t bounds_pixels_in_tile(const SetupTriangle& tri, const TileRegion& tile);
 

@@ -194,3 +194,37 @@ TEST_CASE("SIMD and reference pipelines give identical frames", "[kernels][rende
     for (size_t i = 0; i < a.size(); ++i) worst = std::max(worst, std::abs(int(a[i]) - int(b[i])));
     REQUIRE(worst <= 1);
 }
+
+TEST_CASE("SIMD tile resolve writes the tile's rows exactly as the reference, and nothing else",
+          "[kernels]") {
+    std::mt19937 rng(11);
+    std::uniform_real_distribution<float> unit(-2.0f, 2.0f);
+    std::vector<uint32_t> ids(wc::kTilePixels);
+    std::vector<float> r(wc::kTilePixels), g(wc::kTilePixels), b(wc::kTilePixels);
+    for (int p = 0; p < wc::kTilePixels; ++p) {
+        ids[p] = rng() % 3 == 0 ? wc::kNoTriangle : uint32_t(rng() % 50);
+        r[p] = unit(rng), g[p] = unit(rng), b[p] = unit(rng);
+    }
+    const float background[3] = {0.18f, 0.2f, 0.24f};
+    const int frame_width = 203, frame_height = 140;
+    // A full tile, and edge tiles whose width is not a multiple of any vector length.
+    for (wc::TileRegion tile : {wc::TileRegion{64, 64, 64, 64}, wc::TileRegion{192, 128, 11, 12},
+                                wc::TileRegion{128, 0, 64, 37}, wc::TileRegion{0, 64, 3, 1}}) {
+        INFO("tile at " << tile.x0 << "," << tile.y0 << " size " << tile.width << "x" << tile.height);
+        std::vector<float> expected(size_t(frame_width) * frame_height * 3, -7.0f);
+        wc::resolve_tile_reference(tile, ids.data(), r.data(), g.data(), b.data(), background, expected.data(),
+                                   frame_width);
+        // The reference itself: drawn pixels carry their colour, the rest the background.
+        const int p = wc::tile_pixel_index(tile.width - 1, tile.height - 1);
+        const float* last = &expected[(size_t(tile.y0 + tile.height - 1) * frame_width + tile.x0 + tile.width - 1) * 3];
+        REQUIRE(last[1] == (ids[p] == wc::kNoTriangle ? background[1] : g[p]));
+        for_each_target([&](const char*) {
+            std::vector<float> got(expected.size(), -7.0f);
+            wc::resolve_tile(tile, ids.data(), r.data(), g.data(), b.data(), background, got.data(), frame_width);
+            REQUIRE(std::memcmp(got.data(), expected.data(), got.size() * sizeof(float)) == 0);
+        });
+        size_t untouched = 0;
+        for (float x : expected) untouched += x == -7.0f;
+        REQUIRE(untouched == expected.size() - size_t(tile.width) * tile.height * 3);
+    }
+}
