@@ -57,6 +57,13 @@ void RasterTriangle(const SetupTriangle& tri, uint32_t id, const TileRegion& til
     for (int k = 0; k < 3; ++k)
         step[k] = hn::Add(hn::Mul(hn::Set(di, int32_t(std::clamp<int64_t>(tri.a[k], -kInt32Safe, kInt32Safe))), lane_col),
                           hn::Mul(hn::Set(di, int32_t(std::clamp<int64_t>(tri.b[k], -kInt32Safe, kInt32Safe))), lane_row));
+    // A small triangle (every edge at most 16 pixels along x and y: the bench cloth's are ~3)
+    // has |E| < 2^26 anywhere in the blocks it touches, so each block evaluates all three edges
+    // per pixel in int32 without the per-edge accept / reject classification, whose branches
+    // cost more than the vector compares they save on so few pixels.
+    constexpr int64_t kSmallEdge = int64_t(16) * kSubpixelOne * kSubpixelOne;
+    bool small = true;
+    for (int k = 0; k < 3; ++k) small &= std::llabs(tri.a[k]) <= kSmallEdge && std::llabs(tri.b[k]) <= kSmallEdge;
     for (int by = lb.ly0 >> 3; by <= lb.ly1 >> 3; ++by)
         for (int bx = lb.lx0 >> 3; bx <= lb.lx1 >> 3; ++bx) {
             const int X0 = tile.x0 + bx * kBlockSize, Y0 = tile.y0 + by * kBlockSize;
@@ -65,9 +72,10 @@ void RasterTriangle(const SetupTriangle& tri, uint32_t id, const TileRegion& til
             // Per edge: reject, accept, or evaluate per pixel in int32 (exact: the edge crosses the
             // block, so its values span less than 14 steps).
             int64_t e0[3];
-            bool partial[3];
+            bool partial[3] = {true, true, true};
             bool rejected = false, wide = false;
-            for (int k = 0; k < 3; ++k) {
+            for (int k = 0; k < 3 && small; ++k) e0[k] = tri.a[k] * X0 + tri.b[k] * Y0 + tri.c[k];
+            for (int k = 0; k < 3 && !small; ++k) {
                 int64_t a = tri.a[k], b = tri.b[k];
                 e0[k] = a * X0 + b * Y0 + tri.c[k];
                 int64_t lo = e0[k] + std::min<int64_t>(0, 7 * a) + std::min<int64_t>(0, 7 * b);
