@@ -83,11 +83,12 @@ struct TileResult {
     std::vector<uint32_t> ids;
     wc::RasterCounts raster;
     std::unique_ptr<wc::GatherBatch> batch = std::make_unique<wc::GatherBatch>();
+    std::vector<std::unique_ptr<wc::GatherBatch>> full;  // batches that filled up, in order
     wc::GatherCounts gather;
 };
 
 // Rasterizes and gathers a tile. When the batch would overflow, the gathered pixels are moved to
-// `flushed` (as the pipeline flushes), or the gather stops when `flushed` is null.
+// `flushed` (as the pipeline flushes), or when `flushed` is null, the batch to `full`.
 TileResult run_tile(const RandomTriangles& tris, const wc::TileRegion& region, bool simd,
                     std::vector<uint32_t>* flushed = nullptr) {
     TileResult r;
@@ -99,11 +100,16 @@ TileResult run_tile(const RandomTriangles& tris, const wc::TileRegion& region, b
         else
             wc::raster_triangle_reference(tris.setup[k], k, region, r.depth.data(), r.ids.data(), r.raster);
     }
-    for (uint32_t k = 0; k < tris.setup.size(); ++k) {
+    const uint32_t count = uint32_t(tris.setup.size());
+    for (uint32_t k = 0; k < count; ++k) {
         if (r.batch->count + wc::bounds_pixels_in_tile(tris.setup[k], region) > wc::GatherBatch::kCapacity) {
-            if (!flushed) break;
-            flushed->insert(flushed->end(), r.batch->pixel, r.batch->pixel + r.batch->count);
-            r.batch->count = 0;
+            if (flushed) {
+                flushed->insert(flushed->end(), r.batch->pixel, r.batch->pixel + r.batch->count);
+                r.batch->count = 0;
+            } else {
+                r.full.push_back(std::move(r.batch));
+                r.batch = std::make_unique<wc::GatherBatch>();
+            }
         }
         if (simd)
             wc::gather_triangle(tris.gather[k], k, region, r.ids.data(), *r.batch, r.gather);
@@ -134,22 +140,26 @@ TEST_CASE("SIMD visibility and gather equal the scalar references bit for bit on
             REQUIRE(simd.ids == ref.ids);
             REQUIRE(simd.gather.shaded == ref.gather.shaded);
             REQUIRE(simd.gather.helpers == ref.gather.helpers);
-            const uint32_t n = ref.batch->count;
-            REQUIRE(simd.batch->count == n);
-            const wc::GatherBatch& a = *simd.batch;
-            const wc::GatherBatch& b = *ref.batch;
-            REQUIRE(std::memcmp(a.pixel, b.pixel, n * sizeof(uint32_t)) == 0);
-            for (auto field : {&wc::GatherBatch::u, &wc::GatherBatch::v, &wc::GatherBatch::px, &wc::GatherBatch::py,
-                               &wc::GatherBatch::pz, &wc::GatherBatch::nx, &wc::GatherBatch::ny, &wc::GatherBatch::nz,
-                               &wc::GatherBatch::vx, &wc::GatherBatch::vy, &wc::GatherBatch::vz})
-                REQUIRE(same_bits(a.*field, b.*field, n));
-            // Derivatives are only written for triangles that ask for them; compare those slots.
-            for (uint32_t k = 0; k < n; ++k) {
-                uint32_t id = ref.ids[b.pixel[k]];
-                if (tris.gather[id].has_static) REQUIRE(std::memcmp(&a.st[k], &b.st[k], 4) == 0);
-                if (!tris.gather[id].derivatives) continue;
-                REQUIRE(std::memcmp(&a.dudx[k], &b.dudx[k], 4) == 0);
-                REQUIRE(std::memcmp(&a.dvdy[k], &b.dvdy[k], 4) == 0);
+            REQUIRE(simd.full.size() == ref.full.size());
+            for (size_t i = 0; i <= ref.full.size(); ++i) {
+                const wc::GatherBatch& a = i < simd.full.size() ? *simd.full[i] : *simd.batch;
+                const wc::GatherBatch& b = i < ref.full.size() ? *ref.full[i] : *ref.batch;
+                const uint32_t n = b.count;
+                REQUIRE(a.count == n);
+                REQUIRE(std::memcmp(a.pixel, b.pixel, n * sizeof(uint32_t)) == 0);
+                for (auto field : {&wc::GatherBatch::u, &wc::GatherBatch::v, &wc::GatherBatch::px,
+                                   &wc::GatherBatch::py, &wc::GatherBatch::pz, &wc::GatherBatch::nx,
+                                   &wc::GatherBatch::ny, &wc::GatherBatch::nz, &wc::GatherBatch::vx,
+                                   &wc::GatherBatch::vy, &wc::GatherBatch::vz})
+                    REQUIRE(same_bits(a.*field, b.*field, n));
+                // Derivatives are only written for triangles that ask for them; compare those slots.
+                for (uint32_t k = 0; k < n; ++k) {
+                    uint32_t id = ref.ids[b.pixel[k]];
+                    if (tris.gather[id].has_static) REQUIRE(std::memcmp(&a.st[k], &b.st[k], 4) == 0);
+                    if (!tris.gather[id].derivatives) continue;
+                    REQUIRE(std::memcmp(&a.dudx[k], &b.dudx[k], 4) == 0);
+                    REQUIRE(std::memcmp(&a.dvdy[k], &b.dvdy[k], 4) == 0);
+                }
             }
         });
     }
