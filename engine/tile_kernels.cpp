@@ -64,6 +64,48 @@ void RasterTriangle(const SetupTriangle& tri, uint32_t id, const TileRegion& til
     constexpr int64_t kSmallEdge = int64_t(16) * kSubpixelOne * kSubpixelOne;
     bool small = true;
     for (int k = 0; k < 3; ++k) small &= std::llabs(tri.a[k]) <= kSmallEdge && std::llabs(tri.b[k]) <= kSmallEdge;
+    if (small) {
+        // No data-dependent branch per block or vector either: an empty block or vector costs a
+        // masked update that changes nothing, cheaper than the mispredictions of skipping it.
+        for (int by = lb.ly0 >> 3; by <= lb.ly1 >> 3; ++by) {
+            const size_t row_first = size_t(std::max(lb.ly0 - by * kBlockSize, 0));
+            const size_t row_last = size_t(std::min(lb.ly1 - by * kBlockSize, kBlockSize - 1));
+            const auto r0 = hn::Set(di, lb.ly0 - by * kBlockSize - 1), r1 = hn::Set(di, lb.ly1 - by * kBlockSize + 1);
+            const int Y0 = tile.y0 + by * kBlockSize;
+            const auto oy = hn::Set(di, Y0 - tri.min_y);
+            for (int bx = lb.lx0 >> 3; bx <= lb.lx1 >> 3; ++bx) {
+                const int X0 = tile.x0 + bx * kBlockSize;
+                const int block = by * kBlocksPerTile + bx;
+                ++counts.blocks;
+                if (counts.block_triangles) ++counts.block_triangles[block];
+                const auto c0 = hn::Set(di, lb.lx0 - bx * kBlockSize - 1), c1 = hn::Set(di, lb.lx1 - bx * kBlockSize + 1);
+                const auto ox = hn::Set(di, X0 - tri.min_x);
+                int32_t e0[3];
+                for (int k = 0; k < 3; ++k) e0[k] = int32_t(tri.a[k] * X0 + tri.b[k] * Y0 + tri.c[k]);
+                float* dblock = depth + block * 64;
+                float* iblock = reinterpret_cast<float*>(ids) + block * 64;
+                for (size_t j = row_first * 8 / N * N; j < row_last * 8 + 8; j += N) {
+                    const auto p = hn::Add(iota, hn::Set(di, int32_t(j)));
+                    const auto col = hn::And(p, seven), row = hn::ShiftRight<3>(p);
+                    auto m = hn::And(hn::And(hn::Gt(col, c0), hn::Lt(col, c1)), hn::And(hn::Gt(row, r0), hn::Lt(row, r1)));
+                    for (int k = 0; k < 3; ++k) {
+                        const int32_t start = e0[k] + int32_t(tri.a[k]) * int32_t(j & 7) + int32_t(tri.b[k]) * int32_t(j >> 3);
+                        m = hn::And(m, hn::Gt(hn::Add(hn::Set(di, start), step[k]), hn::Set(di, -1)));
+                    }
+                    const size_t covered = hn::CountTrue(di, m);
+                    counts.covered += covered;
+                    if (counts.block_covered) counts.block_covered[block] += uint32_t(covered);
+                    const auto fx = hn::ConvertTo(df, hn::Add(ox, col)), fy = hn::ConvertTo(df, hn::Add(oy, row));
+                    const auto z = hn::Add(hn::Add(z0, hn::Mul(zdx, fx)), hn::Mul(zdy, fy));
+                    const auto old = hn::LoadU(df, dblock + j);
+                    const auto pass = hn::And(hn::RebindMask(df, m), hn::And(hn::Lt(z, old), hn::Ge(z, minus_one)));
+                    hn::StoreU(hn::IfThenElse(pass, z, old), df, dblock + j);
+                    hn::StoreU(hn::IfThenElse(pass, id_v, hn::LoadU(df, iblock + j)), df, iblock + j);
+                }
+            }
+        }
+        return;
+    }
     for (int by = lb.ly0 >> 3; by <= lb.ly1 >> 3; ++by)
         for (int bx = lb.lx0 >> 3; bx <= lb.lx1 >> 3; ++bx) {
             const int X0 = tile.x0 + bx * kBlockSize, Y0 = tile.y0 + by * kBlockSize;
@@ -72,10 +114,9 @@ void RasterTriangle(const SetupTriangle& tri, uint32_t id, const TileRegion& til
             // Per edge: reject, accept, or evaluate per pixel in int32 (exact: the edge crosses the
             // block, so its values span less than 14 steps).
             int64_t e0[3];
-            bool partial[3] = {true, true, true};
+            bool partial[3];
             bool rejected = false, wide = false;
-            for (int k = 0; k < 3 && small; ++k) e0[k] = tri.a[k] * X0 + tri.b[k] * Y0 + tri.c[k];
-            for (int k = 0; k < 3 && !small; ++k) {
+            for (int k = 0; k < 3; ++k) {
                 int64_t a = tri.a[k], b = tri.b[k];
                 e0[k] = a * X0 + b * Y0 + tri.c[k];
                 int64_t lo = e0[k] + std::min<int64_t>(0, 7 * a) + std::min<int64_t>(0, 7 * b);
