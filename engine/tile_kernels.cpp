@@ -223,8 +223,8 @@ void GatherTriangle(const wc::GatherTriangle& g, uint32_t id, const TileRegion& 
             const size_t row_first = size_t(std::max(lb.ly0 - by * kBlockSize, 0));
             const size_t row_last = size_t(std::min(lb.ly1 - by * kBlockSize, kBlockSize - 1));
             for (size_t j = row_first * 8 / N * N; j < row_last * 8 + 8; j += N) {
+                // No branch on an empty vector: mispredicting it costs more than the no-op store.
                 const auto m = hn::Eq(hn::LoadU(di, iblock + j), id_v);
-                if (hn::AllFalse(di, m)) continue;
                 visible |= mask_bits(di, m) << j;
                 PackStore(di, hn::Add(iota, hn::Set(di, int32_t(block * 64 + j))), m, pixel + end);
                 end += uint32_t(hn::CountTrue(di, m));
