@@ -18,13 +18,9 @@ namespace wc {
 namespace HWY_NAMESPACE {
 namespace hn = hwy::HWY_NAMESPACE;
 
-// Compress then a full-vector store: the register form of compress is cheap everywhere, while
-// AVX-512's compress-to-memory is microcoded and slow on Zen 4. The batch arrays are padded for
-// the lanes written past the count.
-template <class D, class V, class M, typename T>
-HWY_INLINE void PackStore(D d, V v, M m, T* p) {
-    hn::StoreU(hn::Compress(v, m), d, p);
-}
+// Packing uses the register form of Compress and a full-vector store: AVX-512's
+// compress-to-memory is microcoded and slow on Zen 4. The batch arrays are padded for the lanes
+// written past the count.
 
 // Mask bits of one vector of lanes, as the low bits of a uint64.
 template <class D, class M>
@@ -215,6 +211,11 @@ void GatherTriangle(const wc::GatherTriangle& g, uint32_t id, const TileRegion& 
     const uint32_t first = batch.count;
     int32_t* pixel = reinterpret_cast<int32_t*>(batch.pixel);
     uint32_t end = first;
+    // The first N packed indices are also kept in a register: reloading them from the batch
+    // would read one vector spanning several just-written ones, which store forwarding cannot
+    // serve (a stall of tens of cycles on a triangle of a few pixels).
+    auto packed = hn::Zero(di);
+    const auto lane_mask = hn::Set(di, int32_t(N - 1));
     for (int by = lb.ly0 >> 3; by <= lb.ly1 >> 3; ++by)
         for (int bx = lb.lx0 >> 3; bx <= lb.lx1 >> 3; ++bx) {
             const int block = by * kBlocksPerTile + bx;
@@ -226,7 +227,12 @@ void GatherTriangle(const wc::GatherTriangle& g, uint32_t id, const TileRegion& 
                 // No branch on an empty vector: mispredicting it costs more than the no-op store.
                 const auto m = hn::Eq(hn::LoadU(di, iblock + j), id_v);
                 visible |= mask_bits(di, m) << j;
-                PackStore(di, hn::Add(iota, hn::Set(di, int32_t(block * 64 + j))), m, pixel + end);
+                const auto run = hn::Compress(hn::Add(iota, hn::Set(di, int32_t(block * 64 + j))), m);
+                hn::StoreU(run, di, pixel + end);
+                // Lanes from (end - first) on take the run, rotated to start there.
+                const auto filled = hn::Set(di, int32_t(end - first));
+                const auto rotated = hn::TableLookupLanes(run, hn::IndicesFromVec(di, hn::And(hn::Sub(iota, filled), lane_mask)));
+                packed = hn::IfThenElse(hn::Gt(iota, hn::Sub(filled, hn::Set(di, 1))), rotated, packed);
                 end += uint32_t(hn::CountTrue(di, m));
             }
             const int n = std::popcount(visible);
@@ -242,7 +248,7 @@ void GatherTriangle(const wc::GatherTriangle& g, uint32_t id, const TileRegion& 
     const auto one = hn::Set(df, 1.0f);
     const auto ox = hn::Set(di, tile.x0 - t.min_x), oy = hn::Set(di, tile.y0 - t.min_y);
     for (uint32_t k = first; k < end; k += uint32_t(N)) {
-        const auto p = hn::LoadU(di, pixel + k);
+        const auto p = end - first <= N ? packed : hn::LoadU(di, pixel + k);
         const auto block = hn::ShiftRight<6>(p);
         const auto lx = hn::Add(hn::ShiftLeft<3>(hn::And(block, seven)), hn::And(p, seven));
         const auto ly = hn::Add(hn::ShiftLeft<3>(hn::ShiftRight<3>(block)), hn::And(hn::ShiftRight<3>(p), seven));
