@@ -138,6 +138,9 @@ struct InstanceVertices {
 };
 
 struct BinnedTriangle {
+    // Left uninitialized: setup fills every field, and value-initializing (zeroing 192 bytes
+    // with `rep stos` per emplace_back) was most of the triangle stage's own time.
+    BinnedTriangle() {}
     SetupTriangle setup;
     uint32_t instance;
     uint32_t mesh_triangle;
