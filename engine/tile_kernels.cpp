@@ -22,13 +22,16 @@ namespace hn = hwy::HWY_NAMESPACE;
 // compress-to-memory is microcoded and slow on Zen 4. The batch arrays are padded for the lanes
 // written past the count.
 
-// Mask bits of one vector of lanes, as the low bits of a uint64.
+// Mask bits of one vector of lanes, as the low bits of a uint64. The bits are read back with the
+// width StoreMaskBits wrote: a wider load spanning that store and older bytes defeats store
+// forwarding and stalls (it did, once per gathered vector).
 template <class D, class M>
 HWY_INLINE uint64_t mask_bits(D d, M m) {
-    uint8_t bytes[8] = {0};
+    constexpr size_t kBytes = (hn::MaxLanes(D()) + 7) / 8;
+    uint8_t bytes[8];
     hn::StoreMaskBits(d, m, bytes);
-    uint64_t bits;
-    std::memcpy(&bits, bytes, 8);
+    uint64_t bits = 0;
+    std::memcpy(&bits, bytes, kBytes);
     const size_t n = hn::Lanes(d);
     return n >= 64 ? bits : bits & ((uint64_t(1) << n) - 1);
 }
