@@ -24,7 +24,9 @@
 #include <array>
 #include <chrono>
 #include <cmath>
+#include <cstddef>
 #include <cstring>
+#include <type_traits>
 
 namespace wc {
 
@@ -145,6 +147,10 @@ struct BinnedTriangle {
     uint32_t instance;
     uint32_t mesh_triangle;
 };
+// Bins hold pointers to the setup, which the raster kernel takes; the gather gets the whole
+// record back from them (the first member of a standard-layout struct shares its address).
+static_assert(std::is_standard_layout_v<BinnedTriangle> && offsetof(BinnedTriangle, setup) == 0);
+const BinnedTriangle& binned(const SetupTriangle* setup) { return *reinterpret_cast<const BinnedTriangle*>(setup); }
 
 struct Chunk {
     uint32_t first_triangle = 0, triangle_count = 0;
@@ -207,7 +213,7 @@ struct Renderer::Impl {
     uint32_t triangle_count = 0;
     std::vector<Chunk> chunks;
     std::vector<uint32_t> tile_offsets, tile_fill;
-    std::vector<const BinnedTriangle*> tile_triangles;
+    std::vector<const SetupTriangle*> tile_triangles;  // per tile, submission order
     tbb::enumerable_thread_specific<TileScratch> scratch;
     std::unique_ptr<tbb::global_control> allow_threads;
     std::unique_ptr<tbb::task_arena> arena;
@@ -475,7 +481,7 @@ void Renderer::Impl::merge_bins() {
     tile_triangles.resize(tile_offsets.back());
     tile_fill.assign(tile_offsets.begin(), tile_offsets.end() - 1);
     for (const Chunk& c : chunks)  // chunk order, then triangle order: submission order per tile
-        for (const auto& [tile, index] : c.bins) tile_triangles[tile_fill[tile]++] = &c.triangles[index];
+        for (const auto& [tile, index] : c.bins) tile_triangles[tile_fill[tile]++] = &c.triangles[index].setup;
 }
 
 void Renderer::Impl::tile_stage(int tile, Frame& frame) {
@@ -486,7 +492,7 @@ void Renderer::Impl::tile_stage(int tile, Frame& frame) {
     region.width = std::min(kTileSize, settings.width - region.x0);
     region.height = std::min(kTileSize, settings.height - region.y0);
     const uint32_t begin = tile_offsets[tile], count = tile_offsets[tile + 1] - begin;
-    const BinnedTriangle* const* bin = tile_triangles.data() + begin;  // data(): the list may be empty
+    const SetupTriangle* const* bin = tile_triangles.data() + begin;  // data(): the list may be empty
 
     // Visibility: depth (far plane) and triangle ids, then every binned triangle.
     auto start = Clock::now();
@@ -500,18 +506,10 @@ void Renderer::Impl::tile_stage(int tile, Frame& frame) {
         rc.block_triangles = s.block_triangles;
         rc.block_covered = s.block_covered;
     }
-    for (uint32_t k = 0; k < count; ++k) {
-        // The bin's triangles lie in their chunks' arrays, not in bin order: fetch ahead.
-        if (k + 8 < count) {
-            __builtin_prefetch(&bin[k + 8]->setup);
-            __builtin_prefetch(reinterpret_cast<const char*>(&bin[k + 8]->setup) + 64);
-            __builtin_prefetch(reinterpret_cast<const char*>(&bin[k + 8]->setup) + 128);
-        }
-        if (simd)
-            raster_triangle(bin[k]->setup, k, region, s.depth, s.ids, rc);
-        else
-            raster_triangle_reference(bin[k]->setup, k, region, s.depth, s.ids, rc);
-    }
+    if (simd)
+        raster_triangles(bin, count, region, s.depth, s.ids, rc);
+    else
+        for (uint32_t k = 0; k < count; ++k) raster_triangle_reference(*bin[k], k, region, s.depth, s.ids, rc);
     s.counters.tiles_touched += count > 0;
     s.counters.blocks_touched += rc.blocks;
     s.counters.covered_pixels += rc.covered;
@@ -536,7 +534,7 @@ void Renderer::Impl::tile_stage(int tile, Frame& frame) {
     s.batch_probe = -1;
     for (uint32_t k = 0; k < count; ++k) {
         if (!s.seen[k]) continue;
-        const BinnedTriangle& bt = *bin[k];
+        const BinnedTriangle& bt = binned(bin[k]);
         const Mesh& mesh = scene.meshes[scene.instances[bt.instance].mesh];
         const InstanceVertices& iv = vertices[bt.instance];
         const int material = mesh.material;

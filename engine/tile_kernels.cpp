@@ -11,6 +11,7 @@
 #undef HWY_TARGET_INCLUDE
 #define HWY_TARGET_INCLUDE "engine/tile_kernels.cpp"
 #include <hwy/foreach_target.h>  // IWYU pragma: keep
+#include <hwy/cache_control.h>
 #include <hwy/highway.h>
 
 HWY_BEFORE_NAMESPACE();
@@ -36,8 +37,8 @@ HWY_INLINE uint64_t mask_bits(D d, M m) {
     return n >= 64 ? bits : bits & ((uint64_t(1) << n) - 1);
 }
 
-void RasterTriangle(const SetupTriangle& tri, uint32_t id, const TileRegion& tile, float* depth, uint32_t* ids,
-                    RasterCounts& counts) {
+HWY_INLINE void RasterTriangle(const SetupTriangle& tri, uint32_t id, const TileRegion& tile, float* depth,
+                               uint32_t* ids, RasterCounts& counts) {
     const hn::ScalableTag<int32_t> di;
     const hn::ScalableTag<float> df;
     const size_t N = hn::Lanes(di);
@@ -166,6 +167,18 @@ void RasterTriangle(const SetupTriangle& tri, uint32_t id, const TileRegion& til
                 hn::StoreU(hn::IfThenElse(pass, id_v, hn::LoadU(df, iblock + j)), df, iblock + j);
             }
         }
+}
+
+void RasterTriangles(const SetupTriangle* const* tris, uint32_t count, const TileRegion& tile, float* depth,
+                     uint32_t* ids, RasterCounts& counts) {
+    constexpr uint32_t kAhead = 8;
+    for (uint32_t k = 0; k < count; ++k) {
+        if (k + kAhead < count) {
+            const char* next = reinterpret_cast<const char*>(tris[k + kAhead]);
+            for (size_t line = 0; line < sizeof(SetupTriangle); line += 64) hwy::Prefetch(next + line);
+        }
+        RasterTriangle(*tris[k], k, tile, depth, ids, counts);
+    }
 }
 
 // Perspective-correct source barycentrics, the vector twin of pixel_bary.
@@ -320,7 +333,7 @@ HWY_AFTER_NAMESPACE();
 
 #if HWY_ONCE
 namespace wc {
-HWY_EXPORT(RasterTriangle);
+HWY_EXPORT(RasterTriangles);
 HWY_EXPORT(GatherTriangle);
 HWY_EXPORT(ResolveTile);
 
@@ -329,9 +342,9 @@ void resolve_tile(const TileRegion& tile, const uint32_t* ids, const float* r, c
     HWY_DYNAMIC_DISPATCH(ResolveTile)(tile, ids, r, g, b, background, frame_rgb, frame_width);
 }
 
-void raster_triangle(const SetupTriangle& tri, uint32_t id, const TileRegion& tile, float* depth, uint32_t* ids,
-                     RasterCounts& counts) {
-    HWY_DYNAMIC_DISPATCH(RasterTriangle)(tri, id, tile, depth, ids, counts);
+void raster_triangles(const SetupTriangle* const* tris, uint32_t count, const TileRegion& tile, float* depth,
+                      uint32_t* ids, RasterCounts& counts) {
+    HWY_DYNAMIC_DISPATCH(RasterTriangles)(tris, count, tile, depth, ids, counts);
 }
 
 void gather_triangle(const GatherTriangle& g, uint32_t id, const TileRegion& tile, const uint32_t* ids,

@@ -37,8 +37,11 @@ struct RasterCounts {
 // depth z and id `id` (depth test LESS, visibility buffer).
 void raster_triangle_reference(const SetupTriangle& tri, uint32_t id, const TileRegion& tile, float* depth,
                                uint32_t* ids, RasterCounts& counts);
-void raster_triangle(const SetupTriangle& tri, uint32_t id, const TileRegion& tile, float* depth, uint32_t* ids,
-                     RasterCounts& counts);
+// The SIMD version over a tile's bin list: tris[k] for k in [0, count), in order, with id k.
+// One call per tile rather than per triangle keeps the kernel's constants in registers and lets
+// it fetch the next triangles ahead (a bin's triangles lie in their chunks' arrays, not in order).
+void raster_triangles(const SetupTriangle* const* tris, uint32_t count, const TileRegion& tile, float* depth,
+                      uint32_t* ids, RasterCounts& counts);
 
 // What the gather needs of one triangle: its screen planes and its source vertices' attributes.
 struct GatherTriangle {

@@ -94,12 +94,13 @@ TileResult run_tile(const RandomTriangles& tris, const wc::TileRegion& region, b
     TileResult r;
     r.depth.assign(wc::kTilePixels, 1.0f);
     r.ids.assign(wc::kTilePixels, wc::kNoTriangle);
-    for (uint32_t k = 0; k < tris.setup.size(); ++k) {
-        if (simd)
-            wc::raster_triangle(tris.setup[k], k, region, r.depth.data(), r.ids.data(), r.raster);
-        else
-            wc::raster_triangle_reference(tris.setup[k], k, region, r.depth.data(), r.ids.data(), r.raster);
-    }
+    std::vector<const wc::SetupTriangle*> list;
+    for (const wc::SetupTriangle& t : tris.setup) list.push_back(&t);
+    if (simd)
+        wc::raster_triangles(list.data(), uint32_t(list.size()), region, r.depth.data(), r.ids.data(), r.raster);
+    else
+        for (uint32_t k = 0; k < list.size(); ++k)
+            wc::raster_triangle_reference(*list[k], k, region, r.depth.data(), r.ids.data(), r.raster);
     const uint32_t count = uint32_t(tris.setup.size());
     for (uint32_t k = 0; k < count; ++k) {
         if (r.batch->count + wc::bounds_pixels_in_tile(tris.setup[k], region) > wc::GatherBatch::kCapacity) {
