@@ -132,11 +132,10 @@ constexpr uint16_t kClipBits = kOutNear | kOutFar | kOutGuard;
 
 struct InstanceVertices {
     std::vector<glm::vec4> clip;
-    std::vector<glm::vec3> world_position;
-    std::vector<glm::vec3> world_normal;
+    std::vector<GatherVertex> gather;  // what the gather interpolates, one record per vertex
     std::vector<ScreenVertex> screen;  // valid where the outcode has no kClipBits
     std::vector<uint16_t> outcode;
-    std::vector<float> static_value;  // per vertex, wet meshes with RenderSettings::static_per_vertex
+    bool has_static = false;  // gather[].st holds the static term (wet mesh, static_per_vertex)
 };
 
 struct BinnedTriangle {
@@ -336,18 +335,11 @@ void Renderer::Impl::vertex_stage() {
         InstanceVertices& out = vertices[i];
         size_t n = mesh.positions.size();
         out.clip.resize(n);
-        out.world_position.resize(n);
-        out.world_normal.resize(n);
+        out.gather.resize(n);
         out.screen.resize(n);
         out.outcode.resize(n);
         const Material& material = scene.materials[mesh.material];
-        if (settings.static_per_vertex && material.wet) {
-            // Object-space p, as the per-pixel term reads it (spec "Inputs").
-            out.static_value.resize(n);
-            for (size_t k = 0; k < n; ++k) out.static_value[k] = static_term(material.wet_params, mesh.positions[k]);
-        } else {
-            out.static_value.clear();
-        }
+        out.has_static = settings.static_per_vertex && material.wet;
         bool posed = !mesh.posed_positions.empty();
         glm::mat4 world = posed ? glm::mat4(1.0f) : inst.world;
         // Inverse transpose in double, rescaled to a largest element of 1: shading normalizes
@@ -364,13 +356,17 @@ void Renderer::Impl::vertex_stage() {
             for (size_t k = r.begin(); k < r.end(); ++k) {
                 glm::vec4 wp = world * glm::vec4(pos[k], 1.0f);
                 glm::vec4 c = view_proj * wp;
-                out.world_position[k] = glm::vec3(wp);
                 out.clip[k] = c;
-                out.world_normal[k] = normal_matrix * nrm[k];
+                GatherVertex& gv = out.gather[k];
+                const glm::vec3 wn = normal_matrix * nrm[k];
+                gv.u = mesh.uvs[k].x, gv.v = mesh.uvs[k].y;
+                for (int e = 0; e < 3; ++e) gv.p[e] = mesh.positions[k][e], gv.n[e] = wn[e], gv.wp[e] = wp[e];
+                // Object-space p, as the per-pixel term reads it (spec "Inputs").
+                gv.st = out.has_static ? static_term(material.wet_params, mesh.positions[k]) : 0.0f;
                 uint16_t code = 0;
                 // A NaN or Inf anywhere the shading reads (position, normal, uv) drops the
                 // vertex's triangles; they are counted, and the rest of the frame renders.
-                const glm::vec3& n = out.world_normal[k];
+                const glm::vec3& n = wn;
                 const glm::vec2& uv = mesh.uvs[k];
                 const glm::vec3& p = mesh.positions[k];
                 const float sum = (c.x + c.y + c.z + c.w) + (n.x + n.y + n.z) + (uv.x + uv.y) + (p.x + p.y + p.z);
@@ -548,20 +544,10 @@ void Renderer::Impl::tile_stage(int tile, Frame& frame) {
         GatherTriangle g;
         g.setup = &bt.setup;
         const uint32_t* idx = &mesh.indices[3 * bt.mesh_triangle];
-        const float sign = bt.setup.back_facing ? -1.0f : 1.0f;  // glTF: back faces use -n
-        for (int v = 0; v < 3; ++v) {
-            const uint32_t i = idx[v];
-            g.uv[v][0] = mesh.uvs[i].x, g.uv[v][1] = mesh.uvs[i].y;
-            for (int c = 0; c < 3; ++c) {
-                g.p[v][c] = mesh.positions[i][c];
-                g.n[v][c] = sign * iv.world_normal[i][c];
-                g.wp[v][c] = iv.world_position[i][c];
-            }
-        }
+        for (int v = 0; v < 3; ++v) g.vertex[v] = &iv.gather[idx[v]];
+        g.normal_sign = bt.setup.back_facing ? -1.0f : 1.0f;  // glTF: back faces use -n
         g.camera[0] = camera_position.x, g.camera[1] = camera_position.y, g.camera[2] = camera_position.z;
-        g.has_static = !iv.static_value.empty();
-        if (g.has_static)
-            for (int v = 0; v < 3; ++v) g.st[v] = iv.static_value[idx[v]];
+        g.has_static = iv.has_static;
         g.derivatives = scene.materials[material].base_color.texture >= 0 ||
                         (settings.quality.mask_filter && scene.materials[material].wet);
         if (simd)
@@ -945,7 +931,7 @@ void Renderer::render(const RenderSettings& settings, Frame& frame) {
         prof.brdf_ms += s.brdf_ms;
         prof.probe_ms += s.probe_ms;
     }
-    for (const InstanceVertices& v : im.vertices) total.noise_evaluations += v.static_value.size();
+    for (const InstanceVertices& v : im.vertices) total.noise_evaluations += v.has_static ? v.gather.size() : 0;
     frame.counters = total;
     tm.total_ms = ms_since(frame_start);
 }

@@ -272,28 +272,30 @@ void GatherTriangle(const wc::GatherTriangle& g, uint32_t id, const TileRegion& 
         const auto fy = hn::ConvertTo(df, hn::Add(oy, ly));
         hn::Vec<decltype(df)> b0, b1, b2;
         VecBary(df, t, fx, fy, b0, b1, b2);
-        const auto u = VecLerp3(df, b0, b1, b2, g.uv[0][0], g.uv[1][0], g.uv[2][0]);
-        const auto v = VecLerp3(df, b0, b1, b2, g.uv[0][1], g.uv[1][1], g.uv[2][1]);
+        const GatherVertex &A = *g.vertex[0], &B = *g.vertex[1], &C = *g.vertex[2];
+        const auto u = VecLerp3(df, b0, b1, b2, A.u, B.u, C.u);
+        const auto v = VecLerp3(df, b0, b1, b2, A.v, B.v, C.v);
         hn::StoreU(u, df, batch.u + k);
         hn::StoreU(v, df, batch.v + k);
-        if (g.has_static) hn::StoreU(VecLerp3(df, b0, b1, b2, g.st[0], g.st[1], g.st[2]), df, batch.st + k);
-        hn::StoreU(VecLerp3(df, b0, b1, b2, g.p[0][0], g.p[1][0], g.p[2][0]), df, batch.px + k);
-        hn::StoreU(VecLerp3(df, b0, b1, b2, g.p[0][1], g.p[1][1], g.p[2][1]), df, batch.py + k);
-        hn::StoreU(VecLerp3(df, b0, b1, b2, g.p[0][2], g.p[1][2], g.p[2][2]), df, batch.pz + k);
-        hn::StoreU(VecLerp3(df, b0, b1, b2, g.n[0][0], g.n[1][0], g.n[2][0]), df, batch.nx + k);
-        hn::StoreU(VecLerp3(df, b0, b1, b2, g.n[0][1], g.n[1][1], g.n[2][1]), df, batch.ny + k);
-        hn::StoreU(VecLerp3(df, b0, b1, b2, g.n[0][2], g.n[1][2], g.n[2][2]), df, batch.nz + k);
-        hn::StoreU(hn::Sub(hn::Set(df, g.camera[0]), VecLerp3(df, b0, b1, b2, g.wp[0][0], g.wp[1][0], g.wp[2][0])), df, batch.vx + k);
-        hn::StoreU(hn::Sub(hn::Set(df, g.camera[1]), VecLerp3(df, b0, b1, b2, g.wp[0][1], g.wp[1][1], g.wp[2][1])), df, batch.vy + k);
-        hn::StoreU(hn::Sub(hn::Set(df, g.camera[2]), VecLerp3(df, b0, b1, b2, g.wp[0][2], g.wp[1][2], g.wp[2][2])), df, batch.vz + k);
+        if (g.has_static) hn::StoreU(VecLerp3(df, b0, b1, b2, A.st, B.st, C.st), df, batch.st + k);
+        hn::StoreU(VecLerp3(df, b0, b1, b2, A.p[0], B.p[0], C.p[0]), df, batch.px + k);
+        hn::StoreU(VecLerp3(df, b0, b1, b2, A.p[1], B.p[1], C.p[1]), df, batch.py + k);
+        hn::StoreU(VecLerp3(df, b0, b1, b2, A.p[2], B.p[2], C.p[2]), df, batch.pz + k);
+        const auto sign = hn::Set(df, g.normal_sign);
+        hn::StoreU(hn::Mul(sign, VecLerp3(df, b0, b1, b2, A.n[0], B.n[0], C.n[0])), df, batch.nx + k);
+        hn::StoreU(hn::Mul(sign, VecLerp3(df, b0, b1, b2, A.n[1], B.n[1], C.n[1])), df, batch.ny + k);
+        hn::StoreU(hn::Mul(sign, VecLerp3(df, b0, b1, b2, A.n[2], B.n[2], C.n[2])), df, batch.nz + k);
+        hn::StoreU(hn::Sub(hn::Set(df, g.camera[0]), VecLerp3(df, b0, b1, b2, A.wp[0], B.wp[0], C.wp[0])), df, batch.vx + k);
+        hn::StoreU(hn::Sub(hn::Set(df, g.camera[1]), VecLerp3(df, b0, b1, b2, A.wp[1], B.wp[1], C.wp[1])), df, batch.vy + k);
+        hn::StoreU(hn::Sub(hn::Set(df, g.camera[2]), VecLerp3(df, b0, b1, b2, A.wp[2], B.wp[2], C.wp[2])), df, batch.vz + k);
         if (g.derivatives) {
             hn::Vec<decltype(df)> x0, x1, x2, y0, y1, y2;
             VecBary(df, t, hn::Add(fx, one), fy, x0, x1, x2);
             VecBary(df, t, fx, hn::Add(fy, one), y0, y1, y2);
-            hn::StoreU(hn::Sub(VecLerp3(df, x0, x1, x2, g.uv[0][0], g.uv[1][0], g.uv[2][0]), u), df, batch.dudx + k);
-            hn::StoreU(hn::Sub(VecLerp3(df, x0, x1, x2, g.uv[0][1], g.uv[1][1], g.uv[2][1]), v), df, batch.dvdx + k);
-            hn::StoreU(hn::Sub(VecLerp3(df, y0, y1, y2, g.uv[0][0], g.uv[1][0], g.uv[2][0]), u), df, batch.dudy + k);
-            hn::StoreU(hn::Sub(VecLerp3(df, y0, y1, y2, g.uv[0][1], g.uv[1][1], g.uv[2][1]), v), df, batch.dvdy + k);
+            hn::StoreU(hn::Sub(VecLerp3(df, x0, x1, x2, A.u, B.u, C.u), u), df, batch.dudx + k);
+            hn::StoreU(hn::Sub(VecLerp3(df, x0, x1, x2, A.v, B.v, C.v), v), df, batch.dvdx + k);
+            hn::StoreU(hn::Sub(VecLerp3(df, y0, y1, y2, A.u, B.u, C.u), u), df, batch.dudy + k);
+            hn::StoreU(hn::Sub(VecLerp3(df, y0, y1, y2, A.v, B.v, C.v), v), df, batch.dvdy + k);
         }
     }
 }

@@ -43,19 +43,26 @@ void raster_triangle_reference(const SetupTriangle& tri, uint32_t id, const Tile
 void raster_triangles(const SetupTriangle* const* tris, uint32_t count, const TileRegion& tile, float* depth,
                       uint32_t* ids, RasterCounts& counts);
 
-// What the gather needs of one triangle: its screen planes and its source vertices' attributes.
+// What the gather interpolates of one vertex, packed in one record (one cache line of a
+// frame's vertex array, written by the vertex stage) rather than read from four arrays.
+struct alignas(16) GatherVertex {
+    float u, v;        // TEXCOORD_0
+    float p[3];        // object-space position (noise domain)
+    float n[3];        // world normal
+    float wp[3];       // world position
+    float st;          // the static term n01(F_a p)^f, when GatherTriangle::has_static
+};
+
+// What the gather needs of one triangle: its screen planes and its source vertices.
 struct GatherTriangle {
     const SetupTriangle* setup;
-    float uv[3][2];   // TEXCOORD_0 of the source vertices
-    float p[3][3];    // object-space position (noise domain)
-    float n[3][3];    // world normal (already flipped for back faces)
-    float wp[3][3];   // world position
-    float camera[3];  // camera position, for the view vector
-    bool derivatives; // compute uv derivatives (textured materials)
-    // Optional fourth attribute: the static term n01(F_a p)^f per vertex (quality option
-    // RenderSettings::static_per_vertex), interpolated into GatherBatch::st.
+    const GatherVertex* vertex[3];  // the source triangle's vertices, in order
+    float normal_sign;  // -1 for a back face drawn double-sided (glTF: back faces use -n), else 1
+    float camera[3];    // camera position, for the view vector
+    bool derivatives;   // compute uv derivatives (textured materials)
+    // Interpolate GatherVertex::st into GatherBatch::st (quality option
+    // RenderSettings::static_per_vertex).
     bool has_static = false;
-    float st[3] = {0, 0, 0};
 };
 
 // Structure-of-arrays batch of visible pixels. Arrays are padded so SIMD stores may write a

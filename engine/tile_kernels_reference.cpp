@@ -89,26 +89,29 @@ void gather_triangle_reference(const GatherTriangle& g, uint32_t id, const TileR
                 float fx = float(x - t.min_x), fy = float(y - t.min_y);
                 Bary b = pixel_bary(t, fx, fy);
                 uint32_t k = batch.count++;
-                batch.u[k] = lerp3(b, g.uv[0][0], g.uv[1][0], g.uv[2][0]);
-                if (g.has_static) batch.st[k] = lerp3(b, g.st[0], g.st[1], g.st[2]);
-                batch.v[k] = lerp3(b, g.uv[0][1], g.uv[1][1], g.uv[2][1]);
-                batch.px[k] = lerp3(b, g.p[0][0], g.p[1][0], g.p[2][0]);
-                batch.py[k] = lerp3(b, g.p[0][1], g.p[1][1], g.p[2][1]);
-                batch.pz[k] = lerp3(b, g.p[0][2], g.p[1][2], g.p[2][2]);
-                batch.nx[k] = lerp3(b, g.n[0][0], g.n[1][0], g.n[2][0]);
-                batch.ny[k] = lerp3(b, g.n[0][1], g.n[1][1], g.n[2][1]);
-                batch.nz[k] = lerp3(b, g.n[0][2], g.n[1][2], g.n[2][2]);
-                batch.vx[k] = g.camera[0] - lerp3(b, g.wp[0][0], g.wp[1][0], g.wp[2][0]);
-                batch.vy[k] = g.camera[1] - lerp3(b, g.wp[0][1], g.wp[1][1], g.wp[2][1]);
-                batch.vz[k] = g.camera[2] - lerp3(b, g.wp[0][2], g.wp[1][2], g.wp[2][2]);
+                const GatherVertex &A = *g.vertex[0], &B = *g.vertex[1], &C = *g.vertex[2];
+                batch.u[k] = lerp3(b, A.u, B.u, C.u);
+                if (g.has_static) batch.st[k] = lerp3(b, A.st, B.st, C.st);
+                batch.v[k] = lerp3(b, A.v, B.v, C.v);
+                batch.px[k] = lerp3(b, A.p[0], B.p[0], C.p[0]);
+                batch.py[k] = lerp3(b, A.p[1], B.p[1], C.p[1]);
+                batch.pz[k] = lerp3(b, A.p[2], B.p[2], C.p[2]);
+                // The sign after interpolating: negation is exact, so this equals interpolating
+                // the negated normals.
+                batch.nx[k] = g.normal_sign * lerp3(b, A.n[0], B.n[0], C.n[0]);
+                batch.ny[k] = g.normal_sign * lerp3(b, A.n[1], B.n[1], C.n[1]);
+                batch.nz[k] = g.normal_sign * lerp3(b, A.n[2], B.n[2], C.n[2]);
+                batch.vx[k] = g.camera[0] - lerp3(b, A.wp[0], B.wp[0], C.wp[0]);
+                batch.vy[k] = g.camera[1] - lerp3(b, A.wp[1], B.wp[1], C.wp[1]);
+                batch.vz[k] = g.camera[2] - lerp3(b, A.wp[2], B.wp[2], C.wp[2]);
                 if (g.derivatives) {
                     // The triangle's planes one pixel right and one pixel down: what the 2x2 quad's
                     // helper lanes evaluate.
                     Bary bx1 = pixel_bary(t, fx + 1.0f, fy), by1 = pixel_bary(t, fx, fy + 1.0f);
-                    batch.dudx[k] = lerp3(bx1, g.uv[0][0], g.uv[1][0], g.uv[2][0]) - batch.u[k];
-                    batch.dvdx[k] = lerp3(bx1, g.uv[0][1], g.uv[1][1], g.uv[2][1]) - batch.v[k];
-                    batch.dudy[k] = lerp3(by1, g.uv[0][0], g.uv[1][0], g.uv[2][0]) - batch.u[k];
-                    batch.dvdy[k] = lerp3(by1, g.uv[0][1], g.uv[1][1], g.uv[2][1]) - batch.v[k];
+                    batch.dudx[k] = lerp3(bx1, A.u, B.u, C.u) - batch.u[k];
+                    batch.dvdx[k] = lerp3(bx1, A.v, B.v, C.v) - batch.v[k];
+                    batch.dudy[k] = lerp3(by1, A.u, B.u, C.u) - batch.u[k];
+                    batch.dvdy[k] = lerp3(by1, A.v, B.v, C.v) - batch.v[k];
                 }
                 batch.pixel[k] = uint32_t(block * 64 + p);
             }

@@ -31,6 +31,7 @@ void for_each_target(Body body) {
 
 struct RandomTriangles {
     std::vector<wc::SetupTriangle> setup;
+    std::vector<wc::GatherVertex> vertices;  // three per triangle
     std::vector<wc::GatherTriangle> gather;
 };
 
@@ -59,21 +60,25 @@ RandomTriangles make_triangles(int count, uint32_t seed) {
         out.setup.push_back(t);
     }
     out.gather.resize(out.setup.size());
+    out.vertices.resize(3 * out.setup.size());
     for (size_t k = 0; k < out.setup.size(); ++k) {
         wc::GatherTriangle& g = out.gather[k];
         g.setup = &out.setup[k];
         for (int v = 0; v < 3; ++v) {
-            for (int c = 0; c < 2; ++c) g.uv[v][c] = unit(rng) * 4.0f;
+            wc::GatherVertex& gv = out.vertices[3 * k + v];
+            gv.u = unit(rng) * 4.0f, gv.v = unit(rng) * 4.0f;
             for (int c = 0; c < 3; ++c) {
-                g.p[v][c] = unit(rng) * 2.0f - 1.0f;
-                g.n[v][c] = unit(rng) * 2.0f - 1.0f;
-                g.wp[v][c] = unit(rng) * 10.0f - 5.0f;
+                gv.p[c] = unit(rng) * 2.0f - 1.0f;
+                gv.n[c] = unit(rng) * 2.0f - 1.0f;
+                gv.wp[c] = unit(rng) * 10.0f - 5.0f;
             }
+            gv.st = unit(rng);
+            g.vertex[v] = &gv;
         }
+        g.normal_sign = k % 4 == 1 ? -1.0f : 1.0f;
         g.camera[0] = 0.5f, g.camera[1] = 2.0f, g.camera[2] = 7.0f;
         g.derivatives = k % 2 == 0;
         g.has_static = k % 3 == 0;
-        for (int v = 0; v < 3; ++v) g.st[v] = unit(rng);
     }
     return out;
 }
