@@ -548,8 +548,10 @@ void Renderer::Impl::tile_stage(int tile, Frame& frame) {
         g.normal_sign = bt.setup.back_facing ? -1.0f : 1.0f;  // glTF: back faces use -n
         g.camera[0] = camera_position.x, g.camera[1] = camera_position.y, g.camera[2] = camera_position.z;
         g.has_static = iv.has_static;
-        g.derivatives = scene.materials[material].base_color.texture >= 0 ||
-                        (settings.quality.mask_filter && scene.materials[material].wet);
+        const Material& mat = scene.materials[material];
+        g.derivatives = mat.base_color.texture >= 0 || (settings.quality.mask_filter && mat.wet);
+        g.needs_uv = mat.base_color.texture >= 0 || mat.wet;
+        g.needs_position = mat.wet;
         if (simd)
             gather_triangle(g, k, region, s.ids, batch, gc);
         else

@@ -275,12 +275,16 @@ void GatherTriangle(const wc::GatherTriangle& g, uint32_t id, const TileRegion& 
         const GatherVertex &A = *g.vertex[0], &B = *g.vertex[1], &C = *g.vertex[2];
         const auto u = VecLerp3(df, b0, b1, b2, A.u, B.u, C.u);
         const auto v = VecLerp3(df, b0, b1, b2, A.v, B.v, C.v);
-        hn::StoreU(u, df, batch.u + k);
-        hn::StoreU(v, df, batch.v + k);
+        if (g.needs_uv) {
+            hn::StoreU(u, df, batch.u + k);
+            hn::StoreU(v, df, batch.v + k);
+        }
         if (g.has_static) hn::StoreU(VecLerp3(df, b0, b1, b2, A.st, B.st, C.st), df, batch.st + k);
-        hn::StoreU(VecLerp3(df, b0, b1, b2, A.p[0], B.p[0], C.p[0]), df, batch.px + k);
-        hn::StoreU(VecLerp3(df, b0, b1, b2, A.p[1], B.p[1], C.p[1]), df, batch.py + k);
-        hn::StoreU(VecLerp3(df, b0, b1, b2, A.p[2], B.p[2], C.p[2]), df, batch.pz + k);
+        if (g.needs_position) {
+            hn::StoreU(VecLerp3(df, b0, b1, b2, A.p[0], B.p[0], C.p[0]), df, batch.px + k);
+            hn::StoreU(VecLerp3(df, b0, b1, b2, A.p[1], B.p[1], C.p[1]), df, batch.py + k);
+            hn::StoreU(VecLerp3(df, b0, b1, b2, A.p[2], B.p[2], C.p[2]), df, batch.pz + k);
+        }
         const auto sign = hn::Set(df, g.normal_sign);
         hn::StoreU(hn::Mul(sign, VecLerp3(df, b0, b1, b2, A.n[0], B.n[0], C.n[0])), df, batch.nx + k);
         hn::StoreU(hn::Mul(sign, VecLerp3(df, b0, b1, b2, A.n[1], B.n[1], C.n[1])), df, batch.ny + k);

@@ -59,6 +59,11 @@ struct GatherTriangle {
     const GatherVertex* vertex[3];  // the source triangle's vertices, in order
     float normal_sign;  // -1 for a back face drawn double-sided (glTF: back faces use -n), else 1
     float camera[3];    // camera position, for the view vector
+    // What the material reads, so a dry untextured one (the bench's ground: two thirds of its
+    // pixels) gets only normals and view vectors: uv for textures and the wet mask (derivatives
+    // imply it), the object position for the wet mask's noise.
+    bool needs_uv = true;
+    bool needs_position = true;
     bool derivatives;   // compute uv derivatives (textured materials)
     // Interpolate GatherVertex::st into GatherBatch::st (quality option
     // RenderSettings::static_per_vertex).
@@ -88,8 +93,8 @@ struct GatherCounts {
 };
 
 // Appends the pixels of the tile whose id is `id` and that lie in the triangle's bounds to the
-// batch, with perspective-correct attributes (and uv derivatives, from the same planes at
-// x + 1 and y + 1, when asked). The caller guarantees room for the bounds' pixels.
+// batch, with perspective-correct attributes (those the triangle needs, and uv derivatives, from
+// the same planes at x + 1 and y + 1, when asked). The caller guarantees room for the bounds' pixels.
 void gather_triangle_reference(const GatherTriangle& tri, uint32_t id, const TileRegion& tile, const uint32_t* ids,
                                GatherBatch& batch, GatherCounts& counts);
 void gather_triangle(const GatherTriangle& tri, uint32_t id, const TileRegion& tile, const uint32_t* ids,

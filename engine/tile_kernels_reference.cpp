@@ -90,12 +90,16 @@ void gather_triangle_reference(const GatherTriangle& g, uint32_t id, const TileR
                 Bary b = pixel_bary(t, fx, fy);
                 uint32_t k = batch.count++;
                 const GatherVertex &A = *g.vertex[0], &B = *g.vertex[1], &C = *g.vertex[2];
-                batch.u[k] = lerp3(b, A.u, B.u, C.u);
+                if (g.needs_uv) {
+                    batch.u[k] = lerp3(b, A.u, B.u, C.u);
+                    batch.v[k] = lerp3(b, A.v, B.v, C.v);
+                }
                 if (g.has_static) batch.st[k] = lerp3(b, A.st, B.st, C.st);
-                batch.v[k] = lerp3(b, A.v, B.v, C.v);
-                batch.px[k] = lerp3(b, A.p[0], B.p[0], C.p[0]);
-                batch.py[k] = lerp3(b, A.p[1], B.p[1], C.p[1]);
-                batch.pz[k] = lerp3(b, A.p[2], B.p[2], C.p[2]);
+                if (g.needs_position) {
+                    batch.px[k] = lerp3(b, A.p[0], B.p[0], C.p[0]);
+                    batch.py[k] = lerp3(b, A.p[1], B.p[1], C.p[1]);
+                    batch.pz[k] = lerp3(b, A.p[2], B.p[2], C.p[2]);
+                }
                 // The sign after interpolating: negation is exact, so this equals interpolating
                 // the negated normals.
                 batch.nx[k] = g.normal_sign * lerp3(b, A.n[0], B.n[0], C.n[0]);
@@ -108,10 +112,11 @@ void gather_triangle_reference(const GatherTriangle& g, uint32_t id, const TileR
                     // The triangle's planes one pixel right and one pixel down: what the 2x2 quad's
                     // helper lanes evaluate.
                     Bary bx1 = pixel_bary(t, fx + 1.0f, fy), by1 = pixel_bary(t, fx, fy + 1.0f);
-                    batch.dudx[k] = lerp3(bx1, A.u, B.u, C.u) - batch.u[k];
-                    batch.dvdx[k] = lerp3(bx1, A.v, B.v, C.v) - batch.v[k];
-                    batch.dudy[k] = lerp3(by1, A.u, B.u, C.u) - batch.u[k];
-                    batch.dvdy[k] = lerp3(by1, A.v, B.v, C.v) - batch.v[k];
+                    const float u = lerp3(b, A.u, B.u, C.u), v = lerp3(b, A.v, B.v, C.v);
+                    batch.dudx[k] = lerp3(bx1, A.u, B.u, C.u) - u;
+                    batch.dvdx[k] = lerp3(bx1, A.v, B.v, C.v) - v;
+                    batch.dudy[k] = lerp3(by1, A.u, B.u, C.u) - u;
+                    batch.dvdy[k] = lerp3(by1, A.v, B.v, C.v) - v;
                 }
                 batch.pixel[k] = uint32_t(block * 64 + p);
             }

@@ -78,6 +78,8 @@ RandomTriangles make_triangles(int count, uint32_t seed) {
         g.normal_sign = k % 4 == 1 ? -1.0f : 1.0f;
         g.camera[0] = 0.5f, g.camera[1] = 2.0f, g.camera[2] = 7.0f;
         g.derivatives = k % 2 == 0;
+        g.needs_uv = g.derivatives || k % 5 != 1;
+        g.needs_position = k % 5 != 2;
         g.has_static = k % 3 == 0;
     }
     return out;
@@ -153,14 +155,18 @@ TEST_CASE("SIMD visibility and gather equal the scalar references bit for bit on
                 const uint32_t n = b.count;
                 REQUIRE(a.count == n);
                 REQUIRE(std::memcmp(a.pixel, b.pixel, n * sizeof(uint32_t)) == 0);
-                for (auto field : {&wc::GatherBatch::u, &wc::GatherBatch::v, &wc::GatherBatch::px,
-                                   &wc::GatherBatch::py, &wc::GatherBatch::pz, &wc::GatherBatch::nx,
-                                   &wc::GatherBatch::ny, &wc::GatherBatch::nz, &wc::GatherBatch::vx,
-                                   &wc::GatherBatch::vy, &wc::GatherBatch::vz})
+                for (auto field : {&wc::GatherBatch::nx, &wc::GatherBatch::ny, &wc::GatherBatch::nz,
+                                   &wc::GatherBatch::vx, &wc::GatherBatch::vy, &wc::GatherBatch::vz})
                     REQUIRE(same_bits(a.*field, b.*field, n));
-                // Derivatives are only written for triangles that ask for them; compare those slots.
+                // The other attributes are only written for triangles that ask for them; compare
+                // those slots.
                 for (uint32_t k = 0; k < n; ++k) {
                     uint32_t id = ref.ids[b.pixel[k]];
+                    if (tris.gather[id].needs_uv)
+                        REQUIRE((same_bits(&a.u[k], &b.u[k], 1) && same_bits(&a.v[k], &b.v[k], 1)));
+                    if (tris.gather[id].needs_position)
+                        REQUIRE((same_bits(&a.px[k], &b.px[k], 1) && same_bits(&a.py[k], &b.py[k], 1) &&
+                                 same_bits(&a.pz[k], &b.pz[k], 1)));
                     if (tris.gather[id].has_static) REQUIRE(std::memcmp(&a.st[k], &b.st[k], 4) == 0);
                     if (!tris.gather[id].derivatives) continue;
                     REQUIRE(std::memcmp(&a.dudx[k], &b.dudx[k], 4) == 0);
