@@ -136,6 +136,10 @@ struct InstanceVertices {
     std::vector<ScreenVertex> screen;  // valid where the outcode has no kClipBits
     std::vector<uint16_t> outcode;
     bool has_static = false;  // gather[].st holds the static term (wet mesh, static_per_vertex)
+    // What the tile stage asks per triangle, looked up once per instance and frame.
+    const uint32_t* indices = nullptr;  // the mesh's triangle list
+    int material = -1, probe = -1;      // probe: Renderer::Impl::probe_of
+    bool derivatives = false, needs_uv = false, needs_position = false;
 };
 
 struct BinnedTriangle {
@@ -340,6 +344,12 @@ void Renderer::Impl::vertex_stage() {
         out.outcode.resize(n);
         const Material& material = scene.materials[mesh.material];
         out.has_static = settings.static_per_vertex && material.wet;
+        out.indices = mesh.indices.data();
+        out.material = mesh.material;
+        out.probe = probe_of(uint32_t(i), mesh.material);
+        out.derivatives = material.base_color.texture >= 0 || (settings.quality.mask_filter && material.wet);
+        out.needs_uv = material.base_color.texture >= 0 || material.wet;
+        out.needs_position = material.wet;
         bool posed = !mesh.posed_positions.empty();
         glm::mat4 world = posed ? glm::mat4(1.0f) : inst.world;
         // Inverse transpose in double, rescaled to a largest element of 1: shading normalizes
@@ -531,27 +541,23 @@ void Renderer::Impl::tile_stage(int tile, Frame& frame) {
     for (uint32_t k = 0; k < count; ++k) {
         if (!s.seen[k]) continue;
         const BinnedTriangle& bt = binned(bin[k]);
-        const Mesh& mesh = scene.meshes[scene.instances[bt.instance].mesh];
         const InstanceVertices& iv = vertices[bt.instance];
-        const int material = mesh.material;
-        const int probe = probe_of(bt.instance, material);
-        if (material != s.batch_material || probe != s.batch_probe ||
+        if (iv.material != s.batch_material || iv.probe != s.batch_probe ||
             batch.count + bounds_pixels_in_tile(bt.setup, region) > GatherBatch::kCapacity) {
             flush_batch(s, region, frame);
-            s.batch_material = material;
-            s.batch_probe = probe;
+            s.batch_material = iv.material;
+            s.batch_probe = iv.probe;
         }
         GatherTriangle g;
         g.setup = &bt.setup;
-        const uint32_t* idx = &mesh.indices[3 * bt.mesh_triangle];
+        const uint32_t* idx = iv.indices + 3 * size_t(bt.mesh_triangle);
         for (int v = 0; v < 3; ++v) g.vertex[v] = &iv.gather[idx[v]];
         g.normal_sign = bt.setup.back_facing ? -1.0f : 1.0f;  // glTF: back faces use -n
         g.camera[0] = camera_position.x, g.camera[1] = camera_position.y, g.camera[2] = camera_position.z;
         g.has_static = iv.has_static;
-        const Material& mat = scene.materials[material];
-        g.derivatives = mat.base_color.texture >= 0 || (settings.quality.mask_filter && mat.wet);
-        g.needs_uv = mat.base_color.texture >= 0 || mat.wet;
-        g.needs_position = mat.wet;
+        g.derivatives = iv.derivatives;
+        g.needs_uv = iv.needs_uv;
+        g.needs_position = iv.needs_position;
         if (simd)
             gather_triangle(g, k, region, s.ids, batch, gc);
         else
