@@ -619,7 +619,7 @@ HWY_INLINE float GradScalar(const nsd::NoiseTables& t, uint32_t h, float x, floa
 HWY_INLINE float NoiseScalar(const nsd::NoiseTables& t, float x, float y, float z, Lattice off) {
     uint32_t X, Y, Z;
     float fx, fy, fz;
-    if (!SplitScalar(x, X, fx) | !SplitScalar(y, Y, fy) | !SplitScalar(z, Z, fz)) return 0.0f;
+    if (!SplitScalar(x, X, fx) || !SplitScalar(y, Y, fy) || !SplitScalar(z, Z, fz)) return 0.0f;
     X = (X + static_cast<uint32_t>(off.x)) & 255u;
     Y = (Y + static_cast<uint32_t>(off.y)) & 255u;
     Z = (Z + static_cast<uint32_t>(off.z)) & 255u;
