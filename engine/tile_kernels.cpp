@@ -155,7 +155,7 @@ HWY_INLINE void RasterTriangle(const SetupTriangle& tri, uint32_t id, const Tile
                     }
                 }
                 const size_t covered = hn::CountTrue(di, m);
-                if (covered == 0) continue;
+
                 counts.covered += covered;
                 if (counts.block_covered) counts.block_covered[by * kBlocksPerTile + bx] += uint32_t(covered);
                 const auto fx = hn::ConvertTo(df, hn::Add(ox, col)), fy = hn::ConvertTo(df, hn::Add(oy, row));
