@@ -323,13 +323,8 @@ void ResolveTile(const TileRegion& tile, const uint32_t* ids, const float* r, co
                                   hn::IfThenElse(empty, bg_g, hn::LoadU(df, g + p)),
                                   hn::IfThenElse(empty, bg_b, hn::LoadU(df, b + p)), df, row + 3 * lx);
         }
-        for (; lx < tile.width; ++lx) {
-            const int p = tile_pixel_index(lx, ly);
-            const bool drawn = ids[p] != kNoTriangle;
-            row[3 * lx + 0] = drawn ? r[p] : background[0];
-            row[3 * lx + 1] = drawn ? g[p] : background[1];
-            row[3 * lx + 2] = drawn ? b[p] : background[2];
-        }
+        for (; lx < tile.width; ++lx)
+            detail::resolve_pixel(ids, r, g, b, tile_pixel_index(lx, ly), background, row + 3 * lx);
     }
 }
 

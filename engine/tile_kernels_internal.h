@@ -26,4 +26,13 @@ inline int quads_touched(uint64_t mask) {
     return std::popcount(quads);
 }
 
+// One framebuffer pixel of a tile's resolve: its colour from the planes, or the background.
+inline void resolve_pixel(const uint32_t* ids, const float* r, const float* g, const float* b, int p,
+                          const float background[3], float* out) {
+    const bool drawn = ids[p] != kNoTriangle;
+    out[0] = drawn ? r[p] : background[0];
+    out[1] = drawn ? g[p] : background[1];
+    out[2] = drawn ? b[p] : background[2];
+}
+
 }  // namespace wc::detail

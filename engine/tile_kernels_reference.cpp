@@ -131,13 +131,8 @@ void resolve_tile_reference(const TileRegion& tile, const uint32_t* ids, const f
                             const float* b, const float background[3], float* frame_rgb, int frame_width) {
     for (int ly = 0; ly < tile.height; ++ly) {
         float* row = frame_rgb + (size_t(tile.y0 + ly) * size_t(frame_width) + size_t(tile.x0)) * 3;
-        for (int lx = 0; lx < tile.width; ++lx) {
-            const int p = tile_pixel_index(lx, ly);
-            const bool drawn = ids[p] != kNoTriangle;
-            row[3 * lx + 0] = drawn ? r[p] : background[0];
-            row[3 * lx + 1] = drawn ? g[p] : background[1];
-            row[3 * lx + 2] = drawn ? b[p] : background[2];
-        }
+        for (int lx = 0; lx < tile.width; ++lx)
+            detail::resolve_pixel(ids, r, g, b, tile_pixel_index(lx, ly), background, row + 3 * lx);
     }
 }
 

@@ -42,6 +42,8 @@ struct Chain {
 #include <hwy/foreach_target.h>  // IWYU pragma: keep
 #include <hwy/highway.h>
 
+#include "material/simd_vec3-inl.h"
+
 HWY_BEFORE_NAMESPACE();
 namespace wc {
 namespace HWY_NAMESPACE {
@@ -58,49 +60,16 @@ void ProbeBatch(const ProbeView& probe, const Chain& chain, const ProbeInputs& i
 
 #else
 
-using DF = hn::ScalableTag<float>;
+// V3, Dot3, Scale, Select and Normalize: material/simd_vec3-inl.h.
 using DI = hn::RebindToSigned<DF>;
-using VF = hn::Vec<DF>;
 using VI = hn::Vec<DI>;
-using MF = hn::Mask<DF>;
 
 // Lanes of the widest vector any target has (SVE's 2048 bits).
 constexpr size_t kMaxLanes = 64;
 
-struct V3 {
-    VF x, y, z;
-};
-
-HWY_INLINE VF Dot3(const V3& a, const V3& b) {
-    return hn::Add(hn::Add(hn::Mul(a.x, b.x), hn::Mul(a.y, b.y)), hn::Mul(a.z, b.z));
-}
-HWY_INLINE V3 Scale(const V3& a, VF s) { return {hn::Mul(a.x, s), hn::Mul(a.y, s), hn::Mul(a.z, s)}; }
-HWY_INLINE V3 Select(MF m, const V3& a, const V3& b) {
-    return {hn::IfThenElse(m, a.x, b.x), hn::IfThenElse(m, a.y, b.y), hn::IfThenElse(m, a.z, b.z)};
-}
 // probe.cpp's x > lo ? (x < hi ? x : hi) : lo (NaN gives lo).
 HWY_INLINE VF Clamp(VF x, VF lo, VF hi) {
     return hn::IfThenElse(hn::Gt(x, lo), hn::IfThenElse(hn::Lt(x, hi), x, hi), lo);
-}
-
-// probe.cpp's (shade.cpp's) normalize_into, both paths in lanes (shade_simd.cpp's Normalize).
-HWY_INLINE V3 Normalize(DF df, const V3& p, MF& ok) {
-    const VF one = hn::Set(df, 1.0f), max_float = hn::Set(df, FLT_MAX);
-    const VF length2 = Dot3(p, p);
-    const MF direct = hn::And(hn::Gt(length2, hn::Set(df, 1.0e-30f)), hn::Le(length2, max_float));
-    if (HWY_LIKELY(hn::AllTrue(df, direct))) {
-        ok = direct;
-        return Scale(p, hn::Div(one, hn::Sqrt(length2)));
-    }
-    const VF largest = hn::Max(hn::Abs(p.x), hn::Max(hn::Abs(p.y), hn::Abs(p.z)));
-    const V3 scaled = {hn::Div(p.x, largest), hn::Div(p.y, largest), hn::Div(p.z, largest)};
-    const VF scaled_length2 = Dot3(scaled, scaled);
-    const MF rescaled = hn::And(hn::And(hn::Gt(largest, hn::Zero(df)), hn::Le(largest, max_float)),
-                                hn::And(hn::Ge(scaled_length2, one), hn::Le(scaled_length2, hn::Set(df, 3.0f))));
-    ok = hn::Or(direct, rescaled);
-    const V3 q = Select(direct, p, scaled);
-    const VF q_length2 = hn::IfThenElse(direct, length2, scaled_length2);
-    return Scale(q, hn::Div(one, hn::Sqrt(q_length2)));
 }
 
 // probe.cpp's clamp_st: in [0, 1] as it is, else 1 above, 0 below, 0.5 for NaN.
