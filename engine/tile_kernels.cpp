@@ -37,6 +37,34 @@ HWY_INLINE uint64_t mask_bits(D d, M m) {
     return n >= 64 ? bits : bits & ((uint64_t(1) << n) - 1);
 }
 
+// A triangle's depth plane and id, broadcast once for all its vectors.
+template <class DF>
+struct DepthPlane {
+    hn::Vec<DF> z0, z_dx, z_dy, minus_one, id;
+    DepthPlane(DF df, const SetupTriangle& tri, uint32_t triangle_id)
+        : z0(hn::Set(df, tri.z0)), z_dx(hn::Set(df, tri.z_dx)), z_dy(hn::Set(df, tri.z_dy)),
+          minus_one(hn::Set(df, -1.0f)),
+          id(hn::BitCast(df, hn::Set(hn::RebindToSigned<DF>(), int32_t(triangle_id)))) {}
+};
+
+// The end of both raster paths for one vector of a block (pixels j ..): counts the covered
+// lanes `m`, then the depth test (LESS, z >= -1) at z = (z0 + z_dx fx) + z_dy fy, fx and fy the
+// lanes' offsets from the triangle's corner, stores depth and id where it passes.
+template <class DI, class DF>
+HWY_INLINE void DepthTestVector(DI di, DF df, const DepthPlane<DF>& plane, hn::Mask<DI> m, hn::Vec<DI> fx_int,
+                                hn::Vec<DI> fy_int, float* dblock, float* iblock, size_t j, int block,
+                                RasterCounts& counts) {
+    const size_t covered = hn::CountTrue(di, m);
+    counts.covered += covered;
+    if (counts.block_covered) counts.block_covered[block] += uint32_t(covered);
+    const auto fx = hn::ConvertTo(df, fx_int), fy = hn::ConvertTo(df, fy_int);
+    const auto z = hn::Add(hn::Add(plane.z0, hn::Mul(plane.z_dx, fx)), hn::Mul(plane.z_dy, fy));
+    const auto old = hn::LoadU(df, dblock + j);
+    const auto pass = hn::And(hn::RebindMask(df, m), hn::And(hn::Lt(z, old), hn::Ge(z, plane.minus_one)));
+    hn::StoreU(hn::IfThenElse(pass, z, old), df, dblock + j);
+    hn::StoreU(hn::IfThenElse(pass, plane.id, hn::LoadU(df, iblock + j)), df, iblock + j);
+}
+
 HWY_INLINE void RasterTriangle(const SetupTriangle& tri, uint32_t id, const TileRegion& tile, float* depth,
                                uint32_t* ids, RasterCounts& counts) {
     const hn::ScalableTag<int32_t> di;
@@ -46,9 +74,7 @@ HWY_INLINE void RasterTriangle(const SetupTriangle& tri, uint32_t id, const Tile
     if (lb.empty()) return;
     const auto iota = hn::Iota(di, 0);
     const auto seven = hn::Set(di, 7);
-    const auto id_v = hn::BitCast(df, hn::Set(di, int32_t(id)));
-    const auto z0 = hn::Set(df, tri.z0), zdx = hn::Set(df, tri.z_dx), zdy = hn::Set(df, tri.z_dy);
-    const auto minus_one = hn::Set(df, -1.0f);
+    const DepthPlane<hn::ScalableTag<float>> plane(df, tri, id);
     constexpr int64_t kInt32Safe = int64_t(1) << 27;  // 14 steps of this stay inside int32
     // Per edge, a x + b y at each lane's column and row within its vector; a vector starting at
     // block pixel j adds a (j & 7) + b (j >> 3) (j & 7 is 0 for 8+ lanes, so columns stay < 8).
@@ -92,15 +118,8 @@ HWY_INLINE void RasterTriangle(const SetupTriangle& tri, uint32_t id, const Tile
                         const int32_t start = e0[k] + int32_t(tri.a[k]) * int32_t(j & 7) + int32_t(tri.b[k]) * int32_t(j >> 3);
                         m = hn::And(m, hn::Gt(hn::Add(hn::Set(di, start), step[k]), hn::Set(di, -1)));
                     }
-                    const size_t covered = hn::CountTrue(di, m);
-                    counts.covered += covered;
-                    if (counts.block_covered) counts.block_covered[block] += uint32_t(covered);
-                    const auto fx = hn::ConvertTo(df, hn::Add(ox, col)), fy = hn::ConvertTo(df, hn::Add(oy, row));
-                    const auto z = hn::Add(hn::Add(z0, hn::Mul(zdx, fx)), hn::Mul(zdy, fy));
-                    const auto old = hn::LoadU(df, dblock + j);
-                    const auto pass = hn::And(hn::RebindMask(df, m), hn::And(hn::Lt(z, old), hn::Ge(z, minus_one)));
-                    hn::StoreU(hn::IfThenElse(pass, z, old), df, dblock + j);
-                    hn::StoreU(hn::IfThenElse(pass, id_v, hn::LoadU(df, iblock + j)), df, iblock + j);
+                    DepthTestVector(di, df, plane, m, hn::Add(ox, col), hn::Add(oy, row), dblock, iblock, j, block,
+                                    counts);
                 }
             }
         }
@@ -154,17 +173,8 @@ HWY_INLINE void RasterTriangle(const SetupTriangle& tri, uint32_t id, const Tile
                         m = hn::And(m, hn::Gt(e, hn::Set(di, -1)));
                     }
                 }
-                const size_t covered = hn::CountTrue(di, m);
-
-                counts.covered += covered;
-                if (counts.block_covered) counts.block_covered[by * kBlocksPerTile + bx] += uint32_t(covered);
-                const auto fx = hn::ConvertTo(df, hn::Add(ox, col)), fy = hn::ConvertTo(df, hn::Add(oy, row));
-                const auto z = hn::Add(hn::Add(z0, hn::Mul(zdx, fx)), hn::Mul(zdy, fy));
-                const auto old = hn::LoadU(df, dblock + j);
-                const auto mf = hn::RebindMask(df, m);
-                const auto pass = hn::And(mf, hn::And(hn::Lt(z, old), hn::Ge(z, minus_one)));
-                hn::StoreU(hn::IfThenElse(pass, z, old), df, dblock + j);
-                hn::StoreU(hn::IfThenElse(pass, id_v, hn::LoadU(df, iblock + j)), df, iblock + j);
+                DepthTestVector(di, df, plane, m, hn::Add(ox, col), hn::Add(oy, row), dblock, iblock, j,
+                                by * kBlocksPerTile + bx, counts);
             }
         }
 }
