@@ -1,6 +1,7 @@
 #include "engine/pipeline.h"
 
 #include "engine/error.h"
+#include "engine/named_values.h"
 #include "engine/raster.h"
 #include "engine/tile_kernels.h"
 #include "material/brdf.h"
@@ -40,21 +41,6 @@ const char* shading_mode_name(ShadingMode mode) {
 }
 
 const char* kernel_path_name(KernelPath path) { return path == KernelPath::Simd ? "simd" : "reference"; }
-
-namespace {
-
-// Finds the value among `all` whose name is `text`.
-template <class E, size_t N>
-bool parse_named(const std::string& text, const E (&all)[N], const char* (*name)(E), E& out) {
-    for (E value : all)
-        if (text == name(value)) {
-            out = value;
-            return true;
-        }
-    return false;
-}
-
-}  // namespace
 
 bool parse_kernel_path(const std::string& text, KernelPath& path) {
     const KernelPath all[] = {KernelPath::Simd, KernelPath::Reference};

@@ -2,6 +2,7 @@
 
 #include "engine/error.h"
 #include "engine/image_io.h"
+#include "engine/named_values.h"
 #include "engine/raster.h"
 #include "material/noise_simd.h"
 
@@ -302,15 +303,9 @@ DeviceVerdict judge_device(const DeviceProfile& device, const ProfileResult& run
 // --- Heatmap ----------------------------------------------------------------------------------
 
 bool parse_heatmap_field(const std::string& text, HeatmapField& field) {
-    static const std::pair<const char*, HeatmapField> names[] = {
-        {"time", HeatmapField::Time},     {"covered", HeatmapField::Covered},     {"shaded", HeatmapField::Shaded},
-        {"helper", HeatmapField::Helper}, {"triangles", HeatmapField::Triangles}, {"wet", HeatmapField::Wet}};
-    for (const auto& [name, f] : names)
-        if (text == name) {
-            field = f;
-            return true;
-        }
-    return false;
+    const HeatmapField all[] = {HeatmapField::Time,   HeatmapField::Covered,   HeatmapField::Shaded,
+                                HeatmapField::Helper, HeatmapField::Triangles, HeatmapField::Wet};
+    return parse_named(text, all, heatmap_field_name, field);
 }
 
 const char* heatmap_field_name(HeatmapField field) {
