@@ -11,6 +11,19 @@
 
 namespace wc::test {
 
+wc::Frame render(const wc::Scene& scene, int width, int height, double t, int threads, wc::ShadingMode mode) {
+    wc::Renderer renderer(scene);
+    wc::RenderSettings settings;
+    settings.width = width;
+    settings.height = height;
+    settings.time = t;
+    settings.threads = threads;
+    settings.mode = mode;
+    wc::Frame frame;
+    renderer.render(settings, frame);
+    return frame;
+}
+
 std::string shared_path(const std::string& relative) {
     std::filesystem::path p = std::filesystem::path(WETCLOTH_SHARED_DIR) / relative;
     if (!std::filesystem::exists(p)) {

@@ -1,6 +1,9 @@
 // Helpers shared by the engine and app tests.
 #pragma once
 
+#include "engine/pipeline.h"
+#include "engine/scene.h"
+
 #include <string>
 
 namespace wc::test {
@@ -8,6 +11,10 @@ namespace wc::test {
 // Path below the read-only shared folder (bench scene, assets, peer). Fails the running test
 // with a clear message when the folder is missing: asset tests never skip silently.
 std::string shared_path(const std::string& relative);
+
+// One frame of the scene through the pipeline with default settings but these.
+wc::Frame render(const wc::Scene& scene, int width, int height, double t = 0.3, int threads = 2,
+                 wc::ShadingMode mode = wc::ShadingMode::Analytic);
 
 // Path of a file in tests/data.
 std::string data_path(const std::string& relative);

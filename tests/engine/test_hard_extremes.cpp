@@ -3,6 +3,7 @@
 // happens and what should happen (issue 7). Move a test to test_hard_render.cpp once it passes.
 #include "engine/pipeline.h"
 #include "engine/scene.h"
+#include "tests/support.h"
 
 #include <catch2/catch.hpp>
 
@@ -45,15 +46,9 @@ wc::Scene scene_with(std::vector<glm::vec3> positions, std::vector<uint32_t> ind
     return scene;
 }
 
+// One thread, the default time (tests/support.h).
 wc::Frame render(const wc::Scene& scene, int width, int height) {
-    wc::Renderer renderer(scene);
-    wc::RenderSettings settings;
-    settings.width = width;
-    settings.height = height;
-    settings.threads = 1;
-    wc::Frame frame;
-    renderer.render(settings, frame);
-    return frame;
+    return wc::test::render(scene, width, height, wc::RenderSettings{}.time, 1);
 }
 
 }  // namespace

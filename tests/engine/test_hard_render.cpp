@@ -9,6 +9,7 @@
 #include "engine/raster.h"
 #include "engine/scene.h"
 #include "material/brdf.h"
+#include "tests/support.h"
 
 #include <catch2/catch.hpp>
 
@@ -89,19 +90,7 @@ uint64_t triangle_count(const wc::Scene& s) {
     return n;
 }
 
-wc::Frame render(const wc::Scene& scene, int width, int height, double t = 0.3, int threads = 2,
-                 wc::ShadingMode mode = wc::ShadingMode::Analytic) {
-    wc::Renderer renderer(scene);
-    wc::RenderSettings settings;
-    settings.width = width;
-    settings.height = height;
-    settings.time = t;
-    settings.threads = threads;
-    settings.mode = mode;
-    wc::Frame frame;
-    renderer.render(settings, frame);
-    return frame;
-}
+using wc::test::render;  // tests/support.h
 
 // The largest radiance the analytic model can return for colours in [0, 1]: per light
 // E (k_d / pi + k_s D_max V_max) with D_max = 1.07 / (pi a^2), V n.l <= 0.5 / a at the alpha floor,

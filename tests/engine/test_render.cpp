@@ -13,19 +13,7 @@
 
 namespace {
 
-wc::Frame render(const wc::Scene& scene, int width, int height, double t, int threads = 2,
-                 wc::ShadingMode mode = wc::ShadingMode::Analytic) {
-    wc::Renderer renderer(scene);
-    wc::RenderSettings settings;
-    settings.width = width;
-    settings.height = height;
-    settings.time = t;
-    settings.threads = threads;
-    settings.mode = mode;
-    wc::Frame frame;
-    renderer.render(settings, frame);
-    return frame;
-}
+using wc::test::render;  // tests/support.h
 
 double psnr_8bit(const std::vector<unsigned char>& a, const std::vector<float>& b_unit) {
     REQUIRE(a.size() == b_unit.size());
