@@ -7,6 +7,7 @@
 #include "engine/profile.h"
 #include "engine/raster.h"
 #include "engine/scene.h"
+#include "engine/staged_file.h"
 #include "material/noise_simd.h"
 
 #include <CLI/CLI.hpp>

@@ -1,16 +1,15 @@
 #include "engine/image_io.h"
 
 #include "engine/error.h"
+#include "engine/staged_file.h"
 #include "material/brdf.h"
 
 #include <tbb/parallel_for.h>
 #include <OpenImageIO/imageio.h>
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
 #include <filesystem>
-#include <unistd.h>
 
 namespace wc {
 
@@ -39,13 +38,7 @@ void check_image_path(const std::string& path) {
     if (!out) fail(path + ": cannot write images of this type (use .png or .exr)");
 }
 
-StagedImage::StagedImage(std::string path) : path_(std::move(path)) {
-    static std::atomic<unsigned> serial{0};
-    fs::path target(path_);
-    temp_ = (target.parent_path() / ("." + target.stem().string() + ".tmp" + std::to_string(::getpid()) + "-" +
-                                     std::to_string(serial++) + target.extension().string()))
-                .string();
-}
+StagedImage::StagedImage(std::string path) : path_(std::move(path)), temp_(staged_path(path_)) {}
 
 StagedImage::~StagedImage() {
     if (written_) {

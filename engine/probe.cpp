@@ -6,6 +6,7 @@
 #include "engine/error.h"
 #include "engine/image_io.h"
 #include "engine/pipeline.h"
+#include "engine/staged_file.h"
 #include "engine/texture.h"
 #include "material/brdf.h"
 #include "material/shade.h"
@@ -23,14 +24,12 @@
 #include <glm/mat3x3.hpp>
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <limits>
 #include <sstream>
-#include <unistd.h>
 
 namespace wc {
 
@@ -603,35 +602,6 @@ std::string one_line(std::string text) {
     return text;
 }
 
-// Text written under a temporary name beside its target and renamed into place.
-void write_text_file(const fs::path& path, const std::string& text) {
-    static std::atomic<unsigned> serial{0};
-    std::string name = ".";
-    name += path.filename().string();
-    name += ".tmp";
-    name += std::to_string(::getpid());
-    name += '-';
-    name += std::to_string(serial++);
-    const fs::path temp = path.parent_path() / name;
-    {
-        std::ofstream out(temp, std::ios::binary);
-        out.write(text.data(), std::streamsize(text.size()));
-        out.close();
-        if (!out) {
-            std::error_code ignored;
-            fs::remove(temp, ignored);
-            fail(path.string() + ": cannot write the file");
-        }
-    }
-    std::error_code ec;
-    fs::rename(temp, path, ec);
-    if (ec) {
-        std::error_code ignored;
-        fs::remove(temp, ignored);
-        fail(path.string() + ": cannot write the file (" + ec.message() + ")");
-    }
-}
-
 json vec3_json(glm::vec3 v) { return json::array({v.x, v.y, v.z}); }
 
 void save_one(const fs::path& dir, const BakedProbe& probe) {
@@ -669,7 +639,7 @@ void save_one(const fs::path& dir, const BakedProbe& probe) {
                 {"faces", json::array({"px", "nx", "py", "ny", "pz", "nz"})},
                 {"sh9", sh},
                 {"bake_ms", probe.bake_ms}};
-    write_text_file(dir / "probe.json", doc.dump(2) + "\n");
+    write_text_file((dir / "probe.json").string(), doc.dump(2) + "\n");
 }
 
 // ---- loading: every value checked, errors name the file ----
@@ -810,7 +780,7 @@ void save_probes(const std::string& dir, const std::vector<BakedProbe>& probes) 
     }
     // The listing goes last: a failure before it leaves no probes.json naming half-written probes.
     json doc = {{"format", "wetcloth-probes"}, {"version", kFormatVersion}, {"probes", list}};
-    write_text_file(root / "probes.json", doc.dump(2) + "\n");
+    write_text_file((root / "probes.json").string(), doc.dump(2) + "\n");
 }
 
 std::vector<BakedProbe> load_probes(const std::string& dir) {

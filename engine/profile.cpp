@@ -4,13 +4,13 @@
 #include "engine/image_io.h"
 #include "engine/named_values.h"
 #include "engine/raster.h"
+#include "engine/staged_file.h"
 #include "material/noise_simd.h"
 
 #include <OpenImageIO/imageio.h>
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdarg>
@@ -23,7 +23,6 @@
 #include <sstream>
 #include <thread>
 #include <sched.h>
-#include <unistd.h>
 
 namespace wc {
 
@@ -514,29 +513,8 @@ HeatmapImage make_heatmap(const FrameProfile& p, int frame_width, int frame_heig
     return img;
 }
 
-namespace {
-
-std::string temp_beside(const std::string& path) {
-    static std::atomic<unsigned> serial{0};
-    fs::path target(path);
-    return (target.parent_path() / ("." + target.stem().string() + ".tmp" + std::to_string(::getpid()) + "-" +
-                                    std::to_string(serial++) + target.extension().string()))
-        .string();
-}
-
-void rename_into_place(const std::string& temp, const std::string& path) {
-    std::error_code ec;
-    fs::rename(temp, path, ec);
-    if (ec) {
-        fs::remove(temp, ec);
-        fail(path + ": cannot write file (" + ec.message() + ")");
-    }
-}
-
-}  // namespace
-
 void write_heatmap_png(const std::string& path, const HeatmapImage& image) {
-    std::string temp = temp_beside(path);
+    std::string temp = staged_path(path);
     auto out = OIIO::ImageOutput::create(path);
     if (!out) fail(path + ": cannot write images of this type");
     OIIO::ImageSpec spec(image.width, image.height, 3, OIIO::TypeDesc::UINT8);
@@ -544,21 +522,6 @@ void write_heatmap_png(const std::string& path, const HeatmapImage& image) {
         std::error_code ec;
         fs::remove(temp, ec);
         fail(path + ": cannot write image (" + out->geterror() + ")");
-    }
-    rename_into_place(temp, path);
-}
-
-void write_text_file(const std::string& path, const std::string& text) {
-    std::string temp = temp_beside(path);
-    {
-        std::ofstream f(temp, std::ios::binary);
-        f.write(text.data(), std::streamsize(text.size()));
-        f.close();
-        if (!f) {
-            std::error_code ec;
-            fs::remove(temp, ec);
-            fail(path + ": cannot write file");
-        }
     }
     rename_into_place(temp, path);
 }

@@ -180,7 +180,4 @@ std::string report_json(const ProfileResult& run, const HostInfo& host, const st
 // The terminal report: the stage table, the counters, then one block per device.
 std::string format_report(const ProfileResult& run, const HostInfo& host, const std::vector<DeviceVerdict>& verdicts);
 
-// Writes a text file through a temporary name and a rename. Throws wc::Error naming the path.
-void write_text_file(const std::string& path, const std::string& text);
-
 }  // namespace wc

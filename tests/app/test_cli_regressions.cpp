@@ -68,6 +68,19 @@ TEST_CASE("render onto an existing folder names the real reason") {
     CHECK(!contains(r.out, "Success"));
 }
 
+// engine/profile.cpp's rename_into_place had the same reuse of `ec` (its own copy of the staged
+// write, now engine/staged_file.cpp):
+//   mkdir D/report.json; wetcloth profile --size 16x16 --out D
+//   -> "wetcloth: D/report.json: cannot write file (Success)"
+TEST_CASE("profile onto a report.json folder names the real reason") {
+    std::string dir = scratch_dir("regr-report-isdir");
+    fs::create_directories(in_dir(dir, "report.json"));
+    Result r = app("profile --size 16x16 --out " + q(dir));
+    check_one_line_failure(r, {"report.json"});
+    CHECK(!contains(r.out, "Success"));
+    for (const std::string& name : entries(dir)) CHECK(name.find(".tmp") == std::string::npos);  // no staged file
+}
+
 // apps/commands.cpp run_render printed "wrote " + --out even when --out was empty and only the
 // EXR was written:
 //   wetcloth render --size 16x16 --out '' --linear-out D/o.exr   -> "wrote : 16x16 t=0.3 ..."
