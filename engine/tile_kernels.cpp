@@ -19,10 +19,6 @@ namespace wc {
 namespace HWY_NAMESPACE {
 namespace hn = hwy::HWY_NAMESPACE;
 
-// Packing uses the register form of Compress and a full-vector store: AVX-512's
-// compress-to-memory is microcoded and slow on Zen 4. The batch arrays are padded for the lanes
-// written past the count.
-
 // Mask bits of one vector of lanes, as the low bits of a uint64. The bits are read back with the
 // width StoreMaskBits wrote: a wider load spanning that store and older bytes defeats store
 // forwarding and stalls (it did, once per gathered vector).
@@ -253,6 +249,8 @@ void GatherTriangle(const wc::GatherTriangle& g, uint32_t id, const TileRegion& 
                 // No branch on an empty vector: mispredicting it costs more than the no-op store.
                 const auto m = hn::Eq(hn::LoadU(di, iblock + j), id_v);
                 visible |= mask_bits(di, m) << j;
+                // The register form of Compress and a full-vector store: AVX-512's compress-to-memory
+                // is microcoded and slow on Zen 4. The batch is padded for the lanes past the count.
                 const auto run = hn::Compress(hn::Add(iota, hn::Set(di, int32_t(block * 64 + j))), m);
                 hn::StoreU(run, di, pixel + end);
                 // Lanes from (end - first) on take the run, rotated to start there.

@@ -43,8 +43,8 @@ void raster_triangle_reference(const SetupTriangle& tri, uint32_t id, const Tile
 void raster_triangles(const SetupTriangle* const* tris, uint32_t count, const TileRegion& tile, float* depth,
                       uint32_t* ids, RasterCounts& counts);
 
-// What the gather interpolates of one vertex, packed in one record (one cache line of a
-// frame's vertex array, written by the vertex stage) rather than read from four arrays.
+// What the gather interpolates of one vertex, packed in one 48-byte record of the frame's
+// vertex array (written by the vertex stage) rather than read from four arrays.
 struct alignas(16) GatherVertex {
     float u, v;        // TEXCOORD_0
     float p[3];        // object-space position (noise domain)
