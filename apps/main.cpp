@@ -2,6 +2,7 @@
 #include "apps/commands.h"
 
 #include "engine/error.h"
+#include "perf/core_scaling.h"
 #include "perf/noise_bench.h"
 
 #include <CLI/CLI.hpp>
@@ -68,6 +69,13 @@ int main(int argc, char** argv) {
         ->check(CLI::Range(size_t(1), size_t(1) << 28))
         ->capture_default_str();
 
+    int core_reps = 5;
+    CLI::App* bench_cores = app.add_subcommand(
+        "bench-cores", "Time latency-, throughput- and memory-bound kernels on one thread and on two at once");
+    bench_cores->add_option("--reps", core_reps, "Runs per figure (medians)")
+        ->check(CLI::Range(1, 1000))
+        ->capture_default_str();
+
     wc::app::BakeProbeOptions bake_probe_opts;
     wc::app::add_bake_probe_command(app, bake_probe_opts);
     wc::app::ReferenceOptions reference_opts;
@@ -82,7 +90,7 @@ int main(int argc, char** argv) {
         bool known = false;
         for (const CLI::App* command : app.get_subcommands({})) known |= command->get_name() == argv[1];
         if (!known) {
-            print_error(std::string("unknown command '") + argv[1] + "'", " (commands: render, animate, eval, bench, bench-noise, bake-probe, profile, reference, compare; see --help)");
+            print_error(std::string("unknown command '") + argv[1] + "'", " (commands: render, animate, eval, bench, bench-noise, bench-cores, bake-probe, profile, reference, compare; see --help)");
             return 2;
         }
     }
@@ -103,6 +111,7 @@ int main(int argc, char** argv) {
         if (*eval) return wc::app::run_eval(eval_opts);
         if (*bench) return wc::app::run_bench(bench_opts);
         if (*bench_noise) return wc::run_bench_noise(noise_points, stdout);
+        if (*bench_cores) return wc::run_bench_cores(core_reps, stdout);
         if (*bake_probe_opts.command) return wc::app::run_bake_probe(bake_probe_opts);
         if (*reference_opts.command) return wc::app::run_reference(reference_opts);
         if (*compare_opts.command) return wc::app::run_compare(compare_opts);

@@ -639,3 +639,58 @@ TEST_CASE("eval refuses bad input with one line naming the line number") {
     check_one_line_failure(results[cases.size()], {"stdin"});
     CHECK(contains(results[cases.size()].out, "empty"));
 }
+
+// ---------------------------------------------------------------------------------------------
+// bench, bench-cores (timings themselves are checked by perf/, never here)
+
+namespace {
+// key=value fields of one output line, as perf/compare_peer.py and perf/scaling.py read them.
+double field(const std::string& line, const std::string& key) {
+    std::smatch m;
+    if (!std::regex_search(line, m, std::regex("(^| )" + key + "=([0-9.eE+-]+)"))) return -1.0;
+    return std::stod(m[2].str());
+}
+}  // namespace
+
+TEST_CASE("bench prints median, min, counts and the stage medians on the lines the scripts read") {
+    Result r = app("bench --grid 8 --size 64x36 --frames 3 --warmup 1 --threads 2 --stages");
+    INFO(r.out);
+    REQUIRE(r.code == 0);
+    std::istringstream lines(r.out);
+    std::string first, second;
+    std::getline(lines, first);
+    std::getline(lines, second);
+    CHECK(field(first, "median_ms") > 0.0);
+    CHECK(field(first, "min_ms") > 0.0);
+    CHECK(field(first, "min_ms") <= field(first, "median_ms"));
+    CHECK(field(first, "threads") == 2.0);
+    CHECK(contains(first, "size=64x36"));
+    CHECK(field(first, "triangles") > 2.0 * 8 * 8);  // the cloth's 128 and the ground's
+    CHECK(field(first, "shaded_px") > 0.0);
+    CHECK(field(first, "shaded_px") <= 64.0 * 36.0);
+    CHECK(contains(second, "stages_ms"));
+    for (const char* stage : {"vertex", "setup_bin", "merge", "tiles", "raster", "gather", "shade", "write"}) {
+        INFO(stage);
+        CHECK(field(second, stage) >= 0.0);
+    }
+}
+
+TEST_CASE("bench-cores prints one line per kernel with both timings and their ratio") {
+    Result r = app("bench-cores --reps 1");
+    INFO(r.out);
+    REQUIRE(r.code == 0);
+    std::istringstream lines(r.out);
+    std::string line;
+    std::vector<std::string> kernels;
+    while (std::getline(lines, line)) {
+        std::smatch m;
+        REQUIRE(std::regex_search(line, m, std::regex("^kernel=(\\w+) ")));
+        kernels.push_back(m[1].str());
+        const double one = field(line, "one_thread_ms"), two = field(line, "two_threads_ms");
+        CHECK(one > 0.0);
+        CHECK(two > 0.0);
+        CHECK(field(line, "scaling") == Approx(2.0 * one / two).epsilon(0.01));
+    }
+    CHECK(kernels == std::vector<std::string>{"latency", "throughput", "memory"});
+    CHECK(app("bench-cores --reps 0").code != 0);
+}
