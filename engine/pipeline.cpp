@@ -164,6 +164,10 @@ struct TileScratch {
             bb[GatherBatch::kCapacity + GatherBatch::kPad];
         alignas(64) float r[GatherBatch::kCapacity + GatherBatch::kPad], g[GatherBatch::kCapacity + GatherBatch::kPad],
             b[GatherBatch::kCapacity + GatherBatch::kPad], mask[GatherBatch::kCapacity + GatherBatch::kPad];
+        // br, bg, bb hold material filled_material's constant base colour up to filled_count
+        // (-1: a texture wrote them).
+        int filled_material = -1;
+        uint32_t filled_count = 0;
     };
     std::unique_ptr<Shade> shade = std::make_unique<Shade>();
     // Probe mode and profiling: the surface the shading kernel leaves for the probe pass, the
@@ -633,13 +637,23 @@ void Renderer::Impl::flush_batch(TileScratch& s, const TileRegion& region, Frame
     TileScratch::Shade& sh = *s.shade;
     TileScratch::Extra& ex = *s.extra;
     const Material& mat = scene.materials[s.batch_material];
-    std::fill_n(sh.br, n, mat.base_color_factor.r);
-    std::fill_n(sh.bg, n, mat.base_color_factor.g);
-    std::fill_n(sh.bb, n, mat.base_color_factor.b);
     if (mat.base_color.texture >= 0) {
+        std::fill_n(sh.br, n, mat.base_color_factor.r);
+        std::fill_n(sh.bg, n, mat.base_color_factor.g);
+        std::fill_n(sh.bb, n, mat.base_color_factor.b);
         sample_texture_batch(scene.textures[mat.base_color.texture], mat.base_color, n, b.u, b.v, b.dudx, b.dvdx,
                              b.dudy, b.dvdy, sh.br, sh.bg, sh.bb);
         s.counters.texel_fetches += uint64_t(n) * (mat.base_color.nearest ? 1 : 8);  // trilinear: 2 x 4
+        sh.filled_material = -1;
+    } else if (sh.filled_material != s.batch_material || sh.filled_count < n) {
+        // An untextured base colour is one constant: the planes keep it from the last batch of
+        // the same material (most tiles hold one), filling only what that batch did not.
+        const uint32_t from = sh.filled_material == s.batch_material ? sh.filled_count : 0;
+        std::fill(sh.br + from, sh.br + n, mat.base_color_factor.r);
+        std::fill(sh.bg + from, sh.bg + n, mat.base_color_factor.g);
+        std::fill(sh.bb + from, sh.bb + n, mat.base_color_factor.b);
+        sh.filled_material = s.batch_material;
+        sh.filled_count = n;
     }
     if (profile) split(s.texture_ms);
     ShadeInputs in;
@@ -863,6 +877,7 @@ void Renderer::render(const RenderSettings& settings, Frame& frame) {
     im.prepare_frame();
     for (TileScratch& s : im.scratch) {
         s.counters = FrameCounters{};
+        s.shade->filled_material = -1;  // the scene's materials may have changed between frames
         s.raster_ms = s.gather_ms = s.shade_ms = s.write_ms = 0;
         s.texture_ms = s.mask_noise_ms = s.threshold_noise_ms = s.brdf_ms = s.probe_ms = 0;
     }

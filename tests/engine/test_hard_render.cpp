@@ -646,3 +646,77 @@ TEST_CASE("hard: an empty scene and a scene of dry materials render the backgrou
     r.render(s, g);
     for (float x : g.rgb) REQUIRE(std::isfinite(x));
 }
+
+TEST_CASE("materials that share tiles each keep their own base colour, across frames too", "[render][materials]") {
+    // Vertical strips of four dry materials side by side (three flat colours and a textured
+    // one), 2-5 px wide, so every tile holds batches of several materials in turn and of
+    // varying sizes. Each strip must shade as it does when drawn alone.
+    Builder b;
+    const unsigned char rgba[16] = {250, 20, 20, 255, 20, 250, 20, 255, 20, 20, 250, 255, 250, 250, 20, 255};
+    b.scene.textures.push_back(wc::texture_from_rgba8("checker", 2, 2, rgba, true));
+    const glm::vec4 colours[3] = {{0.9f, 0.1f, 0.1f, 1.0f}, {0.1f, 0.8f, 0.2f, 1.0f}, {0.2f, 0.3f, 0.9f, 1.0f}};
+    b.scene.materials.resize(2);
+    for (int m = 0; m < 4; ++m) {
+        wc::Material mat;
+        mat.name = "strip " + std::to_string(m);
+        mat.double_sided = true;
+        mat.roughness = 0.6f;
+        if (m < 3)
+            mat.base_color_factor = colours[m];
+        else
+            mat.base_color.texture = 0;
+        b.scene.materials.push_back(mat);
+    }
+    std::mt19937 rng(7);
+    // At z = -1 the view (yfov 0.75) spans +-0.39, 200 px: a pixel is ~0.004 wide.
+    std::uniform_real_distribution<float> width(0.008f, 0.02f);
+    std::vector<int> strip_material;
+    for (float x = -0.38f; x < 0.38f;) {
+        const float x1 = x + width(rng);
+        const int m = 2 + int(rng() % 4);
+        b.add({{x, -0.3f, -1.0f}, {x1, -0.3f, -1.0f}, {x1, 0.3f, -1.0f}, {x, 0.3f, -1.0f}}, {0, 1, 2, 0, 2, 3}, {}, {},
+              m);
+        strip_material.push_back(m);
+        x = x1;
+    }
+    const int w = 200, h = 200;
+    const wc::Frame all = render(b.scene, w, h, 0.3, 1);
+    require_sane(all, b.scene, "strips");
+    uint64_t checked = 0;
+    for (int m = 2; m < 6; ++m) {
+        wc::Scene alone = b.scene;
+        alone.instances.clear();
+        for (size_t i = 0; i < b.scene.instances.size(); ++i)
+            if (strip_material[i] == m) alone.instances.push_back(b.scene.instances[i]);
+        const wc::Frame one = render(alone, w, h, 0.3, 1);
+        for (size_t p = 0; p < one.rgb.size() / 3; ++p) {
+            const bool drawn = one.rgb[3 * p] != b.scene.ambient_radiance.x ||
+                               one.rgb[3 * p + 1] != b.scene.ambient_radiance.y ||
+                               one.rgb[3 * p + 2] != b.scene.ambient_radiance.z;
+            if (!drawn) continue;
+            ++checked;
+            for (int c = 0; c < 3; ++c)
+                if (all.rgb[3 * p + c] != one.rgb[3 * p + c])
+                    FAIL("material " << m << " pixel " << p << " channel " << c << ": " << all.rgb[3 * p + c]
+                                     << " drawn with the others, " << one.rgb[3 * p + c] << " alone");
+        }
+    }
+    CHECK(checked == drawn_pixels(all, b.scene));
+    CHECK(checked > 10000);
+
+    // One renderer, its scene's colour changed between two frames: the second frame has it
+    // (strips of one flat material, so every batch could reuse the first frame's colour).
+    wc::Scene one_colour = b.scene;
+    one_colour.instances.clear();
+    for (size_t i = 0; i < b.scene.instances.size(); ++i)
+        if (strip_material[i] == 2) one_colour.instances.push_back(b.scene.instances[i]);
+    wc::Renderer renderer(one_colour);  // reads the scene by reference
+    wc::RenderSettings settings;
+    settings.width = w, settings.height = h, settings.time = 0.3, settings.threads = 1;
+    wc::Frame first, second;
+    renderer.render(settings, first);
+    one_colour.materials[2].base_color_factor = glm::vec4(0.3f, 0.6f, 0.1f, 1.0f);
+    renderer.render(settings, second);
+    CHECK(second.rgb == render(one_colour, w, h, 0.3, 1).rgb);
+    CHECK(second.rgb != first.rgb);
+}
