@@ -312,8 +312,34 @@ void GatherTriangle(const wc::GatherTriangle& g, uint32_t id, const TileRegion& 
     }
 }
 
+// 16 pixels of row ly from lx on (two blocks' rows, 64 floats apart in the planes), blended
+// with the background and interleaved into the framebuffer row: one 48-float store. Only
+// instantiated where vectors hold 16 floats (AVX-512): the block rows are 8 pixels wide.
+#if HWY_TARGET != HWY_SCALAR  // no Combine there
+template <size_t kLanes>
+HWY_INLINE void ResolveSixteen(const uint32_t* ids, const float* r, const float* g, const float* b, int p,
+                               const float background[3], float* out) {
+    if constexpr (kLanes >= 16) {
+        const hn::CappedTag<float, kLanes> df;
+        const hn::Half<decltype(df)> dh;
+        const hn::RebindToSigned<decltype(dh)> dhi;
+        const auto none = hn::Set(dhi, int32_t(kNoTriangle));
+        const int32_t* id = reinterpret_cast<const int32_t*>(ids);
+        const auto empty_lo = hn::RebindMask(dh, hn::Eq(hn::LoadU(dhi, id + p), none));
+        const auto empty_hi = hn::RebindMask(dh, hn::Eq(hn::LoadU(dhi, id + p + 64), none));
+        auto half = [&](const float* plane, float bg) {
+            const auto bgv = hn::Set(dh, bg);
+            return hn::Combine(df, hn::IfThenElse(empty_hi, bgv, hn::LoadU(dh, plane + p + 64)),
+                               hn::IfThenElse(empty_lo, bgv, hn::LoadU(dh, plane + p)));
+        };
+        hn::StoreInterleaved3(half(r, background[0]), half(g, background[1]), half(b, background[2]), df, out);
+    }
+}
+#endif
+
 // Each block row's 8 pixels are contiguous in the planes: blend with the background, then one
-// interleaved store per vector into the framebuffer row.
+// interleaved store per vector into the framebuffer row (16 pixels, two blocks, per store where
+// vectors hold 16 floats).
 void ResolveTile(const TileRegion& tile, const uint32_t* ids, const float* r, const float* g, const float* b,
                  const float background[3], float* frame_rgb, int frame_width) {
     const hn::CappedTag<float, 8> df;
@@ -324,6 +350,12 @@ void ResolveTile(const TileRegion& tile, const uint32_t* ids, const float* r, co
     for (int ly = 0; ly < tile.height; ++ly) {
         float* row = frame_rgb + (size_t(tile.y0 + ly) * size_t(frame_width) + size_t(tile.x0)) * 3;
         int lx = 0;
+#if HWY_TARGET != HWY_SCALAR
+        constexpr size_t kFull = hn::MaxLanes(hn::ScalableTag<float>());
+        if constexpr (kFull >= 16)
+            for (; lx + 16 <= tile.width; lx += 16)  // lx is a multiple of 16: two whole blocks
+                ResolveSixteen<kFull>(ids, r, g, b, tile_pixel_index(lx, ly), background, row + 3 * lx);
+#endif
         for (; lx + N <= tile.width; lx += N) {
             const int p = tile_pixel_index(lx, ly);  // N <= 8 lanes stay in one block row
             const auto empty = hn::RebindMask(df, hn::Eq(hn::LoadU(di, reinterpret_cast<const int32_t*>(ids) + p), none));

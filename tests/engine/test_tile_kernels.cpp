@@ -229,8 +229,10 @@ TEST_CASE("SIMD tile resolve writes the tile's rows exactly as the reference, an
     }
     const float background[3] = {0.18f, 0.2f, 0.24f};
     const int frame_width = 203, frame_height = 140;
-    // A full tile, and edge tiles whose width is not a multiple of any vector length.
+    // A full tile, and edge tiles whose width is not a multiple of any vector length (27: the
+    // 16-pixel, 8-pixel and scalar parts of a row).
     for (wc::TileRegion tile : {wc::TileRegion{64, 64, 64, 64}, wc::TileRegion{192, 128, 11, 12},
+                                wc::TileRegion{64, 0, 27, 5},
                                 wc::TileRegion{128, 0, 64, 37}, wc::TileRegion{0, 64, 3, 1}}) {
         INFO("tile at " << tile.x0 << "," << tile.y0 << " size " << tile.width << "x" << tile.height);
         std::vector<float> expected(size_t(frame_width) * frame_height * 3, -7.0f);
