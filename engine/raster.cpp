@@ -95,8 +95,8 @@ bool project_vertex(const glm::vec4& c, int width, int height, ScreenVertex& out
     double sy = (0.5 - double(c.y) * out.inv_w * 0.5) * height;  // rows top to bottom
     // The guard band keeps |sx|, |sy| well inside 2^15; anything else is malformed input.
     if (!(std::fabs(sx) < 65536.0 && std::fabs(sy) < 65536.0)) return false;
-    out.x = std::llround(sx * kSubpixelOne);
-    out.y = std::llround(sy * kSubpixelOne);
+    out.x = round_half_away(sx * kSubpixelOne);
+    out.y = round_half_away(sy * kSubpixelOne);
     out.z = c.z * out.inv_w;
     return true;
 }

@@ -8,6 +8,7 @@
 #include <glm/vec4.hpp>
 
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -78,6 +79,14 @@ struct ScreenVertex {
     int64_t x, y;
     float z, inv_w;
 };
+
+// std::llround (halves away from zero) for |x| < 2^52, inline: the library call was most of
+// project_vertex's time. Exact there: the conversion truncates and x - t is representable.
+inline int64_t round_half_away(double x) {
+    const int64_t t = int64_t(x);
+    const double frac = x - double(t);
+    return t + (frac >= 0.5) - (frac <= -0.5);
+}
 
 // Projects a clip-space vertex with w > 0 inside the guard band; false for anything else.
 bool project_vertex(const glm::vec4& clip, int width, int height, ScreenVertex& out);

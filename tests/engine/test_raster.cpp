@@ -8,6 +8,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <iomanip>
 #include <random>
 #include <vector>
 
@@ -229,4 +230,24 @@ TEST_CASE("perspective-correct barycentrics recover the source attributes", "[ra
             ++checked;
         }
     REQUIRE(checked > 100);
+}
+
+TEST_CASE("round_half_away is std::llround on the fixed-point range, halves and their neighbours included",
+          "[raster]") {
+    std::vector<double> xs = {0.0, -0.0, 0.5, -0.5, 1.5, -1.5, 2.5, -2.5, 0.49999999999999994, -0.49999999999999994,
+                              4503599627370495.5, -4503599627370495.5, 16777216.5, -16777215.5};
+    std::mt19937_64 rng(5);
+    for (int i = 0; i < 200000; ++i) {
+        // Values as project_vertex forms them: pixel coordinates x 256 within +-2^24, and exact
+        // halves and their float neighbours.
+        const double half = double(int64_t(rng() % (uint64_t(1) << 25)) - (int64_t(1) << 24)) + 0.5;
+        xs.push_back(half);
+        xs.push_back(std::nextafter(half, 0.0));
+        xs.push_back(std::nextafter(half, half * 2.0));
+        xs.push_back(std::ldexp(double(int64_t(rng() >> 11) - (int64_t(1) << 52)), -28));
+    }
+    for (double x : xs) {
+        INFO(std::setprecision(20) << x);
+        REQUIRE(wc::round_half_away(x) == std::llround(x));
+    }
 }
