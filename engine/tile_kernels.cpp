@@ -312,9 +312,9 @@ void GatherTriangle(const wc::GatherTriangle& g, uint32_t id, const TileRegion& 
     }
 }
 
-// 16 pixels of row ly from lx on (two blocks' rows, 64 floats apart in the planes), blended
-// with the background and interleaved into the framebuffer row: one 48-float store. Only
-// instantiated where vectors hold 16 floats (AVX-512): the block rows are 8 pixels wide.
+// 16 pixels of one tile row: 8 at plane index p and 8 at p + 64 (the same row of the next
+// block), blended with the background and interleaved into the framebuffer row at `out`: one
+// 48-float store. Only instantiated where vectors hold 16 floats (AVX-512).
 #if HWY_TARGET != HWY_SCALAR  // no Combine there
 template <size_t kLanes>
 HWY_INLINE void ResolveSixteen(const uint32_t* ids, const float* r, const float* g, const float* b, int p,

@@ -24,9 +24,9 @@ void latency_kernel() {
 void throughput_kernel() {
     uint64_t a = 1, b = 2, c = 3, d = 4, e = 5, f = 6;
     for (int i = 0; i < 200000000; ++i) {
-        a += b, b += c, c += d, d += e, e += f, f += a;  // one add per chain per iteration
-        // Keeps the six chains scalar and in registers: six independent adds per iteration fill
-        // the integer ports, which a vectorized loop would not.
+        a += b, b += c, c += d, d += e, e += f, f += a;
+        // Keeps the six values scalar and in registers: their adds fill the integer ports,
+        // which a vectorized loop would not.
         __asm__ volatile("" : "+r"(a), "+r"(b), "+r"(c), "+r"(d), "+r"(e), "+r"(f));
     }
     g_sink = a ^ b ^ c ^ d ^ e ^ f;

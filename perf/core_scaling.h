@@ -11,9 +11,10 @@ namespace wc {
 //   kernel=<name> one_thread_ms=<x> two_threads_ms=<y> scaling=<2x/y>
 // latency:    a dependent chain of double divisions (one divider, mostly waiting): two
 //             hardware threads on one core scale it almost as well as two cores;
-// throughput: eight independent integer mixing chains that keep the ALU ports busy: two
-//             cores scale it ~2x, two hardware threads sharing one core's ports ~1x-1.4x;
-// memory:     writes over a 12 MiB buffer per thread (a frame's float RGB framebuffer):
+// throughput: six chained integer adds per iteration, about four a cycle, filling the integer
+//             ports: two cores scale it ~2x, two hardware threads sharing one core's ports
+//             ~1x-1.4x;
+// memory:     writes over a 12 MiB buffer per thread (about a 720p float RGB framebuffer):
 //             shared cache and memory bandwidth.
 // Each figure is the median of `reps` runs (wall clock: the host's other load counts).
 // Returns 0, or 1 (with a message on `out`) if reps is not positive.
