@@ -5,7 +5,9 @@ Builds the peer out of tree (perf/build_peer.sh) and uses the release build of w
 (./run render or ./run test builds it). For each thread count, both renderers run the same
 scene at the same size, interleaved, --reps times; each run reports its median frame time over
 --frames frames after --warmup. The table gives the median of the per-run medians, their
-ratio, and ns per shaded pixel (wetcloth's frame time / its shaded pixels). Before each run the
+ratio, the median of each rep's own ratio (its two runs are adjacent in time, so the host's
+drift mostly cancels), the ratio of the two fastest runs, and ns per shaded pixel (wetcloth's
+frame time / its shaded pixels). Before each run the
 script waits for the machine to be idle and records the load other processes put on it.
 
 Usage: perf/compare_peer.py [--threads 1,2] [--reps 5] [--frames 30] [--warmup 3]
@@ -85,13 +87,19 @@ def main():
                 ms, shaded = run_ours(args.wetcloth, args, threads, mode)
                 ours.append(ms)
             p, o = median(peer), median(ours)
+            # The host's speed drifts: each rep's two runs, adjacent in time, give a ratio of their
+            # own (paired), and the fastest run of each shows both in the host's quiet moments.
+            paired = median([a / b for a, b in zip(peer, ours)])
             rows.append(dict(mode=mode, threads=threads, peer_ms=p, wetcloth_ms=o, ratio=p / o,
+                             paired_ratio=paired, best_ratio=min(peer) / min(ours),
                              ns_per_shaded_px=o * 1e6 / shaded, peer_runs=peer, wetcloth_runs=ours))
-    print("| mode | threads | llvmpipe median ms | wetcloth median ms | speed-up | wetcloth ns/shaded px |")
-    print("|---|---|---|---|---|---|")
+    print("| mode | threads | llvmpipe median ms | wetcloth median ms | speed-up | paired speed-up | best / best "
+          "| wetcloth ns/shaded px |")
+    print("|---|---|---|---|---|---|---|---|")
     for r in rows:
-        print("| %s | %d | %.1f | %.2f | %.1fx | %.2f |" % (r["mode"], r["threads"], r["peer_ms"], r["wetcloth_ms"],
-                                                          r["ratio"], r["ns_per_shaded_px"]))
+        print("| %s | %d | %.1f | %.2f | %.1fx | %.1fx | %.1fx | %.2f |" % (
+            r["mode"], r["threads"], r["peer_ms"], r["wetcloth_ms"], r["ratio"], r["paired_ratio"], r["best_ratio"],
+            r["ns_per_shaded_px"]))
     if args.json:
         with open(args.json, "w") as fh:
             json.dump(rows, fh, indent=1)
