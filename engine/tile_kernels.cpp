@@ -312,57 +312,49 @@ void GatherTriangle(const wc::GatherTriangle& g, uint32_t id, const TileRegion& 
     }
 }
 
-// 16 pixels of one tile row: 8 at plane index p and 8 at p + 64 (the same row of the next
-// block), blended with the background and interleaved into the framebuffer row at `out`: one
-// 48-float store. Only instantiated where vectors hold 16 floats (AVX-512).
-#if HWY_TARGET != HWY_SCALAR  // no Combine there
-template <size_t kLanes>
-HWY_INLINE void ResolveSixteen(const uint32_t* ids, const float* r, const float* g, const float* b, int p,
-                               const float background[3], float* out) {
-    if constexpr (kLanes >= 16) {
-        const hn::CappedTag<float, kLanes> df;
-        const hn::Half<decltype(df)> dh;
-        const hn::RebindToSigned<decltype(dh)> dhi;
-        const auto none = hn::Set(dhi, int32_t(kNoTriangle));
-        const int32_t* id = reinterpret_cast<const int32_t*>(ids);
-        const auto empty_lo = hn::RebindMask(dh, hn::Eq(hn::LoadU(dhi, id + p), none));
-        const auto empty_hi = hn::RebindMask(dh, hn::Eq(hn::LoadU(dhi, id + p + 64), none));
-        auto half = [&](const float* plane, float bg) {
-            const auto bgv = hn::Set(dh, bg);
-            return hn::Combine(df, hn::IfThenElse(empty_hi, bgv, hn::LoadU(dh, plane + p + 64)),
-                               hn::IfThenElse(empty_lo, bgv, hn::LoadU(dh, plane + p)));
-        };
-        hn::StoreInterleaved3(half(r, background[0]), half(g, background[1]), half(b, background[2]), df, out);
+// One vector of a tile row from block-major planes, starting at plane index p: up to 8 lanes
+// lie in one block row; 16 (AVX-512) are two blocks' rows, 64 entries apart.
+template <class D, typename T>
+HWY_INLINE hn::Vec<D> LoadTileRow(D d, const T* plane, int p) {
+    if constexpr (hn::MaxLanes(D()) <= 8) {
+        return hn::LoadU(d, plane + p);
     }
-}
+#if HWY_TARGET != HWY_SCALAR  // no Combine there (and never more than one lane)
+    else {
+        const hn::Half<D> dh;
+        return hn::Combine(d, hn::LoadU(dh, plane + p + 64), hn::LoadU(dh, plane + p));
+    }
 #endif
+}
 
-// Each block row's 8 pixels are contiguous in the planes: blend with the background, then one
-// interleaved store per vector into the framebuffer row (16 pixels, two blocks, per store where
-// vectors hold 16 floats).
+// One vector of a tile row blended with the background where nothing was drawn, interleaved
+// into the framebuffer row at `out`.
+template <class DF>
+HWY_INLINE void ResolveRowVector(DF df, const uint32_t* ids, const float* r, const float* g, const float* b, int p,
+                                 const float background[3], float* out) {
+    const hn::RebindToSigned<DF> di;
+    const auto drawn_ids = LoadTileRow(di, reinterpret_cast<const int32_t*>(ids), p);
+    const auto empty = hn::RebindMask(df, hn::Eq(drawn_ids, hn::Set(di, int32_t(kNoTriangle))));
+    hn::StoreInterleaved3(hn::IfThenElse(empty, hn::Set(df, background[0]), LoadTileRow(df, r, p)),
+                          hn::IfThenElse(empty, hn::Set(df, background[1]), LoadTileRow(df, g, p)),
+                          hn::IfThenElse(empty, hn::Set(df, background[2]), LoadTileRow(df, b, p)), df, out);
+}
+
+// One interleaved store per vector into each framebuffer row: 16 pixels (two blocks' rows) where
+// vectors hold 16 floats, then 8 or fewer, then single pixels for the row's tail.
 void ResolveTile(const TileRegion& tile, const uint32_t* ids, const float* r, const float* g, const float* b,
                  const float background[3], float* frame_rgb, int frame_width) {
-    const hn::CappedTag<float, 8> df;
-    const hn::RebindToSigned<decltype(df)> di;
-    const int N = int(hn::Lanes(df));
-    const auto none = hn::Set(di, int32_t(kNoTriangle));
-    const auto bg_r = hn::Set(df, background[0]), bg_g = hn::Set(df, background[1]), bg_b = hn::Set(df, background[2]);
+    const hn::CappedTag<float, 16> d16;  // 16 lanes only on AVX-512
+    const hn::CappedTag<float, 8> d8;
+    const int N = int(hn::Lanes(d8));
     for (int ly = 0; ly < tile.height; ++ly) {
         float* row = frame_rgb + (size_t(tile.y0 + ly) * size_t(frame_width) + size_t(tile.x0)) * 3;
         int lx = 0;
-#if HWY_TARGET != HWY_SCALAR
-        constexpr size_t kFull = hn::MaxLanes(hn::ScalableTag<float>());
-        if constexpr (kFull >= 16)
+        if constexpr (hn::MaxLanes(hn::CappedTag<float, 16>()) == 16)
             for (; lx + 16 <= tile.width; lx += 16)  // lx is a multiple of 16: two whole blocks
-                ResolveSixteen<kFull>(ids, r, g, b, tile_pixel_index(lx, ly), background, row + 3 * lx);
-#endif
-        for (; lx + N <= tile.width; lx += N) {
-            const int p = tile_pixel_index(lx, ly);  // N <= 8 lanes stay in one block row
-            const auto empty = hn::RebindMask(df, hn::Eq(hn::LoadU(di, reinterpret_cast<const int32_t*>(ids) + p), none));
-            hn::StoreInterleaved3(hn::IfThenElse(empty, bg_r, hn::LoadU(df, r + p)),
-                                  hn::IfThenElse(empty, bg_g, hn::LoadU(df, g + p)),
-                                  hn::IfThenElse(empty, bg_b, hn::LoadU(df, b + p)), df, row + 3 * lx);
-        }
+                ResolveRowVector(d16, ids, r, g, b, tile_pixel_index(lx, ly), background, row + 3 * lx);
+        for (; lx + N <= tile.width; lx += N)
+            ResolveRowVector(d8, ids, r, g, b, tile_pixel_index(lx, ly), background, row + 3 * lx);
         for (; lx < tile.width; ++lx)
             detail::resolve_pixel(ids, r, g, b, tile_pixel_index(lx, ly), background, row + 3 * lx);
     }
