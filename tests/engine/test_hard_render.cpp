@@ -129,13 +129,15 @@ void require_sane(const wc::Frame& frame, const wc::Scene& scene, const std::str
     REQUIRE(c.triangles_setup + c.triangles_culled + c.triangles_nonfinite + c.triangles_out_of_range >= c.triangles_in);
 }
 
-// Pixels that differ from the background (the flat ambient colour).
+// Whether pixel p differs from the background (the flat ambient colour).
+bool drawn(const wc::Frame& frame, const wc::Scene& scene, size_t p) {
+    return frame.rgb[3 * p] != scene.ambient_radiance.x || frame.rgb[3 * p + 1] != scene.ambient_radiance.y ||
+           frame.rgb[3 * p + 2] != scene.ambient_radiance.z;
+}
+
 uint64_t drawn_pixels(const wc::Frame& frame, const wc::Scene& scene) {
     uint64_t n = 0;
-    for (size_t p = 0; p < frame.rgb.size() / 3; ++p)
-        if (frame.rgb[3 * p] != scene.ambient_radiance.x || frame.rgb[3 * p + 1] != scene.ambient_radiance.y ||
-            frame.rgb[3 * p + 2] != scene.ambient_radiance.z)
-            ++n;
+    for (size_t p = 0; p < frame.rgb.size() / 3; ++p) n += drawn(frame, scene, p);
     return n;
 }
 
@@ -679,21 +681,22 @@ TEST_CASE("materials that share tiles each keep their own base colour, across fr
         strip_material.push_back(m);
         x = x1;
     }
+    // The scene with only material m's strips.
+    auto strips_of = [&](int m) {
+        wc::Scene only = b.scene;
+        only.instances.clear();
+        for (size_t i = 0; i < b.scene.instances.size(); ++i)
+            if (strip_material[i] == m) only.instances.push_back(b.scene.instances[i]);
+        return only;
+    };
     const int w = 200, h = 200;
     const wc::Frame all = render(b.scene, w, h, 0.3, 1);
     require_sane(all, b.scene, "strips");
     uint64_t checked = 0;
     for (int m = 2; m < 6; ++m) {
-        wc::Scene alone = b.scene;
-        alone.instances.clear();
-        for (size_t i = 0; i < b.scene.instances.size(); ++i)
-            if (strip_material[i] == m) alone.instances.push_back(b.scene.instances[i]);
-        const wc::Frame one = render(alone, w, h, 0.3, 1);
+        const wc::Frame one = render(strips_of(m), w, h, 0.3, 1);
         for (size_t p = 0; p < one.rgb.size() / 3; ++p) {
-            const bool drawn = one.rgb[3 * p] != b.scene.ambient_radiance.x ||
-                               one.rgb[3 * p + 1] != b.scene.ambient_radiance.y ||
-                               one.rgb[3 * p + 2] != b.scene.ambient_radiance.z;
-            if (!drawn) continue;
+            if (!drawn(one, b.scene, p)) continue;
             ++checked;
             for (int c = 0; c < 3; ++c)
                 if (all.rgb[3 * p + c] != one.rgb[3 * p + c])
@@ -706,10 +709,7 @@ TEST_CASE("materials that share tiles each keep their own base colour, across fr
 
     // One renderer, its scene's colour changed between two frames: the second frame has it
     // (strips of one flat material, so every batch could reuse the first frame's colour).
-    wc::Scene one_colour = b.scene;
-    one_colour.instances.clear();
-    for (size_t i = 0; i < b.scene.instances.size(); ++i)
-        if (strip_material[i] == 2) one_colour.instances.push_back(b.scene.instances[i]);
+    wc::Scene one_colour = strips_of(2);
     wc::Renderer renderer(one_colour);  // reads the scene by reference
     wc::RenderSettings settings;
     settings.width = w, settings.height = h, settings.time = 0.3, settings.threads = 1;
