@@ -1,13 +1,13 @@
 #include "apps/commands.h"
 
-#include "engine/error.h"
-#include "engine/image_io.h"
-#include "engine/pipeline.h"
-#include "engine/probe.h"
-#include "engine/raster.h"
-#include "engine/scene.h"
-#include "material/noise.h"
-#include "material/wet_mask.h"
+#include "engine/core/error.h"
+#include "engine/image/image_io.h"
+#include "engine/pipeline/pipeline.h"
+#include "engine/probe/probe.h"
+#include "engine/raster/raster.h"
+#include "engine/scene/scene.h"
+#include "wetcloth/material/noise.h"
+#include "wetcloth/material/wet_mask.h"
 
 #include <CLI/CLI.hpp>
 

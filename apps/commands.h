@@ -1,9 +1,9 @@
 // The wetcloth commands, each a thin layer over engine/.
 #pragma once
 
-#include "engine/pipeline.h"
-#include "engine/probe.h"
-#include "engine/scene.h"
+#include "engine/pipeline/pipeline.h"
+#include "engine/probe/probe.h"
+#include "engine/scene/scene.h"
 
 #include <optional>
 #include <string>

@@ -1,7 +1,7 @@
 // wetcloth: the command-line front end. Thin: it parses options (CLI11) and calls engine/.
 #include "apps/commands.h"
 
-#include "engine/error.h"
+#include "engine/core/error.h"
 #include "perf/core_scaling.h"
 #include "perf/noise_bench.h"
 

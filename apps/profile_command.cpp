@@ -2,13 +2,13 @@
 // budget verdicts (engine/profile.h has the model).
 #include "apps/commands.h"
 
-#include "engine/error.h"
-#include "engine/pipeline.h"
-#include "engine/profile.h"
-#include "engine/raster.h"
-#include "engine/scene.h"
-#include "engine/staged_file.h"
-#include "material/noise_simd.h"
+#include "engine/core/error.h"
+#include "engine/pipeline/pipeline.h"
+#include "engine/profile/profile.h"
+#include "engine/raster/raster.h"
+#include "engine/scene/scene.h"
+#include "engine/core/staged_file.h"
+#include "wetcloth/material/noise_simd.h"
 
 #include <CLI/CLI.hpp>
 

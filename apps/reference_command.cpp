@@ -2,13 +2,13 @@
 // (engine/reference.h, engine/image_compare.h).
 #include "apps/commands.h"
 
-#include "engine/error.h"
-#include "engine/image_compare.h"
-#include "engine/image_io.h"
-#include "engine/pipeline.h"
-#include "engine/raster.h"
-#include "engine/reference.h"
-#include "engine/scene.h"
+#include "engine/core/error.h"
+#include "engine/image/image_compare.h"
+#include "engine/image/image_io.h"
+#include "engine/pipeline/pipeline.h"
+#include "engine/raster/raster.h"
+#include "engine/reference/reference.h"
+#include "engine/scene/scene.h"
 
 #include <CLI/CLI.hpp>
 

@@ -1,6 +1,28 @@
-# engine/: scene loading, pipeline, rasterizer, threading, textures, probes, profiling.
-file(GLOB WETCLOTH_ENGINE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+# engine/: one folder per stage or concern, in the order the data flows (README "Layout").
+# Depends on material/ (down) and never on apps/ or perf/ (up).
+set(WETCLOTH_ENGINE_SOURCES
+  # core: the one error type, named values, guarded file reads, staged (atomic) writes
+  core/fs_guard.cpp core/staged_file.cpp
+  # scene: the in-memory scene, textures, the built-in scene
+  scene/scene.cpp scene/texture.cpp scene/default_scene.cpp
+  # gltf: the glTF 2.0 loader
+  gltf/gltf_loader.cpp
+  # raster: clip, setup, tile raster, gather, resolve (each kernel beside its reference)
+  raster/raster.cpp raster/tile_kernels.cpp raster/tile_kernels_reference.cpp
+  # pipeline: the renderer (vertex -> triangle setup and binning -> tile stage -> shading)
+  pipeline/pipeline.cpp
+  # image: framebuffer file I/O, image metrics
+  image/image_io.cpp image/image_compare.cpp
+  # raytrace: the one Embree device
+  raytrace/embree_device.cpp
+  # probe: planning, baking and loading reflection probes
+  probe/probe.cpp
+  # reference: the ray-cast, double-precision yardstick
+  reference/reference.cpp
+  # profile: device files, the budget model, heatmaps and the report
+  profile/profile.cpp)
 add_library(wetcloth_engine STATIC ${WETCLOTH_ENGINE_SOURCES})
+target_include_directories(wetcloth_engine PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(wetcloth_engine
-  PUBLIC wetcloth_material wetcloth_options glm::glm
-  PRIVATE TinyGLTF::TinyGLTF PkgConfig::OIIO TBB::tbb embree hwy::hwy)
+  PUBLIC wetcloth_material glm::glm
+  PRIVATE wetcloth_options TinyGLTF::TinyGLTF PkgConfig::OIIO TBB::tbb embree hwy::hwy)

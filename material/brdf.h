@@ -2,7 +2,7 @@
 // colour/roughness/specular mix of paper 2.3.1-2.3.2. Scalar references.
 #pragma once
 
-#include "material/wet_params.h"
+#include "wetcloth/material/wet_params.h"
 
 #include <glm/vec3.hpp>
 
@@ -57,13 +57,5 @@ glm::vec3 brdf_cos(glm::vec3 n, glm::vec3 v, glm::vec3 l, glm::vec3 color, float
 // Specular lobe only, f_CT(l, v) max(n.l, 0), for the white-furnace tests.
 float cook_torrance_cos(glm::vec3 n, glm::vec3 v, glm::vec3 l, float roughness, float specular,
                         bool fast_smith = false);
-
-// sRGB transfer function (IEC 61966-2-1), input clamped to [0, 1].
-float srgb_encode(float linear);
-float srgb_decode(float encoded);
-
-// out[k] = lrint(srgb_encode(in[k] * scale) * 255), exactly, without a pow per value: a table
-// over the float's bits (built once from the curve's 255 steps) and one compare per value.
-void srgb8_encode_batch(const float* in, float scale, unsigned char* out, size_t n);
 
 }  // namespace wc

@@ -8,7 +8,7 @@
 // Huge input: a float with |x| >= 2^24 (a double with |x| >= 2^53) is an integer, so its
 // fraction is 0 and only floor(x) mod 256 matters. It is first wrapped with fmod(x, 256), which
 // is exact, so the result is the mathematical one and no integer conversion overflows.
-#include "material/noise.h"
+#include "wetcloth/material/noise.h"
 
 #include <algorithm>
 #include <cmath>

@@ -14,13 +14,12 @@
 // only on GLM-level maths and Highway, and only the .cpp files see Highway).
 #pragma once
 
-#include "material/wet_mask.h"
-#include "material/wet_params.h"
+#include "wetcloth/material/wet_mask.h"
+#include "wetcloth/material/simd_target.h"
+#include "wetcloth/material/wet_params.h"
 
 #include <cstddef>
 #include <cstdint>
-#include <string_view>
-#include <vector>
 
 namespace wc {
 
@@ -81,45 +80,8 @@ void mask_M_filtered_batch(const WetParams& params, const WetFrame& frame, const
                            const float* dvdy, const float* px, const float* py, const float* pz,
                            float* out, size_t n);
 
-// --- Targets ---------------------------------------------------------------------------------
-
-// One instruction-set target compiled into these kernels and runnable on this CPU.
-struct SimdTarget {
-    int64_t id = 0;            // Highway target bit (HWY_AVX3_DL, HWY_SSE4, ...)
-    const char* name = "";     // "AVX3_DL", "AVX3", "AVX2", "SSE4", "SSSE3", "SCALAR", ...
-    int vector_bits = 0;       // width of a float vector: 512, 256, 128; 32 for SCALAR
-    const char* lookup = "";   // how the permutation is looked up on this target
-};
-
-// The targets this build has and this CPU runs, best first (what dispatch would pick first).
-// Not affected by an active ScopedSimdTarget.
-const std::vector<SimdTarget>& supported_simd_targets();
-
-// The target the kernels dispatch to now (the best one, or the one a ScopedSimdTarget forces).
-SimdTarget active_simd_target();
-
-// The supported target with this name (case-sensitive, as in SimdTarget::name), or null.
-const SimdTarget* find_simd_target(std::string_view name);
-
-// The best supported target whose vectors are at most max_bits wide (for a 128-bit device
-// model: best_simd_target_up_to(128)); the SCALAR fallback if none is.
-SimdTarget best_simd_target_up_to(int max_bits);
-
-// Forces dispatch to one supported target for the object's lifetime, then restores what was
-// in force before (scopes nest). It wraps hwy::SetSupportedTargetsForTest, which is
-// process-wide: it redirects every Highway kernel of the process (engine's included; a module
-// not compiled for the forced target, e.g. one without HWY_WANT_AVX3_DL under AVX3_DL, runs
-// its SCALAR code meanwhile), and it must not run while another thread is inside a dispatched
-// kernel. For tests, benchmarks and device models, not for production threads.
-class ScopedSimdTarget {
-public:
-    explicit ScopedSimdTarget(const SimdTarget& target);
-    ~ScopedSimdTarget();
-    ScopedSimdTarget(const ScopedSimdTarget&) = delete;
-    ScopedSimdTarget& operator=(const ScopedSimdTarget&) = delete;
-
-private:
-    int64_t previous_;
-};
+// The permutation lookup the noise kernels use on the target dispatch picks now (see
+// noise_simd.cpp): "byte permutes in registers (vpermi2b)" on AVX3_DL, and so on.
+const char* noise_lookup_name();
 
 }  // namespace wc

@@ -7,15 +7,15 @@
 // every float operation out in a fixed order, with clamps as explicit selects (x > y ? x : y,
 // never std::fmax), so probe_simd.cpp can reproduce its bits under -ffp-contract=off. The
 // baking helpers (solid angles, SH projection, prefilter, the LUT) accumulate in double.
-#include "material/probe.h"
+#include "wetcloth/material/probe.h"
 
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <limits>
 
-#include "material/brdf.h"
-#include "material/unit_vectors.h"
+#include "wetcloth/material/brdf.h"
+#include "wetcloth/material/unit_vectors.h"
 
 namespace wc {
 

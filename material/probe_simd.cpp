@@ -3,18 +3,14 @@
 // (a.x b.x + a.y b.y) + a.z b.z, divisions and square roots correctly rounded, no
 // contraction), and each of its clamps (written there as x > y ? x : y) is the same select
 // here, so the lanes reproduce the scalar bits.
-#ifndef HWY_WANT_AVX3_DL
-#define HWY_WANT_AVX3_DL 1  // as in noise_simd.cpp and shade_simd.cpp: the same target list
-#endif
-
-#include "material/probe_simd.h"
+#include "wetcloth/material/probe_simd.h"
 
 #include <algorithm>
 #include <cfloat>
 #include <cmath>
 #include <cstring>
 
-#include "material/brdf.h"
+#include "wetcloth/material/brdf.h"
 
 #ifndef WETCLOTH_PROBE_SIMD_JOB_
 #define WETCLOTH_PROBE_SIMD_JOB_
@@ -38,11 +34,11 @@ struct Chain {
 #endif
 
 #undef HWY_TARGET_INCLUDE
-#define HWY_TARGET_INCLUDE "material/probe_simd.cpp"
+#define HWY_TARGET_INCLUDE "wetcloth/material/probe_simd.cpp"
 #include <hwy/foreach_target.h>  // IWYU pragma: keep
 #include <hwy/highway.h>
 
-#include "material/simd_vec3-inl.h"
+#include "wetcloth/material/simd_vec3-inl.h"
 
 HWY_BEFORE_NAMESPACE();
 namespace wc {

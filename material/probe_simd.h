@@ -12,7 +12,7 @@
 // analytic fit's exp2 is std::exp2 per lane.
 #pragma once
 
-#include "material/probe.h"
+#include "wetcloth/material/probe.h"
 
 namespace wc {
 

@@ -1,9 +1,9 @@
 // Double-precision twins of brdf.cpp and shade.cpp's analytic lighting, for the reference
 // renderer. Every equation cites ../shared/spec/wet-material.md.
-#include "material/reference_shade.h"
+#include "wetcloth/material/reference_shade.h"
 
-#include "material/brdf.h"
-#include "material/wet_mask.h"
+#include "wetcloth/material/brdf.h"
+#include "wetcloth/material/wet_mask.h"
 
 #include <algorithm>
 #include <cmath>

@@ -3,8 +3,8 @@
 // the "analytic" lighting), without float rounding or any of the float path's shortcuts.
 #pragma once
 
-#include "material/shade.h"
-#include "material/wet_params.h"
+#include "wetcloth/material/shade.h"
+#include "wetcloth/material/wet_params.h"
 
 #include <glm/vec3.hpp>
 

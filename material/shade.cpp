@@ -1,13 +1,13 @@
 // Scalar batch references of the spec's "analytic" lighting. One point at a time through the
 // scalar functions, so they are the exact model the SIMD kernels are tested against.
-#include "material/shade.h"
+#include "wetcloth/material/shade.h"
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
 
-#include "material/brdf.h"
-#include "material/unit_vectors.h"
+#include "wetcloth/material/brdf.h"
+#include "wetcloth/material/unit_vectors.h"
 
 namespace wc {
 

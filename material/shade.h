@@ -2,8 +2,8 @@
 // visible pixels. Scalar references here; SIMD versions replace the insides, not the interface.
 #pragma once
 
-#include "material/wet_mask.h"
-#include "material/wet_params.h"
+#include "wetcloth/material/wet_mask.h"
+#include "wetcloth/material/wet_params.h"
 
 #include <glm/vec3.hpp>
 

@@ -5,18 +5,14 @@
 // details matter for that: the reference's std::fmax is glibc's fmaxf, which on x86-64 is
 // maxss (x > y ? x : y, so NaN and -0 give y), exactly what Max(x, y) compiles to; and its
 // clamps are selects, which lanes do with masks.
-#ifndef HWY_WANT_AVX3_DL
-#define HWY_WANT_AVX3_DL 1  // as in noise_simd.cpp: the same target list for both
-#endif
-
-#include "material/shade_simd.h"
+#include "wetcloth/material/shade_simd.h"
 
 #include <algorithm>
 #include <cfloat>
 #include <cstring>
 
-#include "material/brdf.h"
-#include "material/noise_simd.h"
+#include "wetcloth/material/brdf.h"
+#include "wetcloth/material/noise_simd.h"
 
 #ifndef WETCLOTH_SHADE_SIMD_JOB_
 #define WETCLOTH_SHADE_SIMD_JOB_
@@ -33,11 +29,11 @@ struct ShadeJob {
 #endif
 
 #undef HWY_TARGET_INCLUDE
-#define HWY_TARGET_INCLUDE "material/shade_simd.cpp"
+#define HWY_TARGET_INCLUDE "wetcloth/material/shade_simd.cpp"
 #include <hwy/foreach_target.h>  // IWYU pragma: keep
 #include <hwy/highway.h>
 
-#include "material/simd_vec3-inl.h"
+#include "wetcloth/material/simd_vec3-inl.h"
 
 HWY_BEFORE_NAMESPACE();
 namespace wc {

@@ -13,7 +13,7 @@
 // (1 - D) min(1, |dw| / fw) on an edge pixel), and the colours follow M bit for bit.
 #pragma once
 
-#include "material/shade.h"
+#include "wetcloth/material/shade.h"
 
 namespace wc {
 

@@ -1,12 +1,12 @@
 // The rainprint mask D and M (paper 2.1, spec 2.1) and the threshold w_P(t) (paper 2.2,
 // spec 2.2), float references and double twins for tests.
-#include "material/wet_mask.h"
+#include "wetcloth/material/wet_mask.h"
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
 
-#include "material/noise.h"
+#include "wetcloth/material/noise.h"
 
 namespace wc {
 

@@ -1,7 +1,7 @@
 // The rainprint mask and its animation: paper sections 2.1 and 2.2, spec 2.1 and 2.2.
 #pragma once
 
-#include "material/wet_params.h"
+#include "wetcloth/material/wet_params.h"
 
 #include <glm/vec2.hpp>
 #include <glm/vec3.hpp>

@@ -14,7 +14,7 @@
 // | k_d, k_s                       | number  | [0, 10]          |
 //
 // Every value must also be finite. A refused value leaves the parameter unchanged.
-#include "material/wet_params.h"
+#include "wetcloth/material/wet_params.h"
 
 #include <array>
 #include <charconv>

@@ -8,12 +8,12 @@
 #include <random>
 #include <vector>
 
-#include "material/noise.h"
-#include "material/noise_simd.h"
-#include "material/shade.h"
-#include "material/shade_simd.h"
-#include "material/wet_mask.h"
-#include "material/wet_params.h"
+#include "wetcloth/material/noise.h"
+#include "wetcloth/material/noise_simd.h"
+#include "wetcloth/material/shade.h"
+#include "wetcloth/material/shade_simd.h"
+#include "wetcloth/material/wet_mask.h"
+#include "wetcloth/material/wet_params.h"
 
 namespace wc {
 

@@ -2,9 +2,13 @@
 include(Catch)
 
 # material/: the porting unit's own tests link the material library alone.
-file(GLOB WETCLOTH_MATERIAL_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/material/test_*.cpp)
+set(WETCLOTH_MATERIAL_TESTS
+  material/test_wet_params.cpp material/test_noise.cpp material/test_noise_simd.cpp
+  material/test_wet.cpp material/test_wet_simd.cpp material/test_brdf.cpp material/test_shade.cpp
+  material/test_shade_simd.cpp material/test_probe.cpp material/test_quality.cpp
+  material/test_hard_material.cpp)
 add_executable(wetcloth_material_tests main.cpp ${WETCLOTH_MATERIAL_TESTS})
-target_link_libraries(wetcloth_material_tests PRIVATE wetcloth_material Catch2::Catch2)
+target_link_libraries(wetcloth_material_tests PRIVATE wetcloth_material wetcloth_options Catch2::Catch2)
 catch_discover_tests(wetcloth_material_tests TEST_PREFIX "material: ")
 
 set(WETCLOTH_TEST_DEFINITIONS
@@ -12,23 +16,35 @@ set(WETCLOTH_TEST_DEFINITIONS
   WETCLOTH_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
   WETCLOTH_APP_PATH="$<TARGET_FILE:wetcloth>")
 
-# engine/: scenes, rasterizer, pipeline.
-file(GLOB WETCLOTH_ENGINE_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/engine/test_*.cpp)
+# engine/: one folder per stage, as engine/ is laid out.
+set(WETCLOTH_ENGINE_TESTS
+  engine/scene/test_texture.cpp
+  engine/gltf/test_gltf_loader.cpp
+  engine/raster/test_raster.cpp engine/raster/test_tile_kernels.cpp
+  engine/pipeline/test_render.cpp engine/pipeline/test_quality_render.cpp
+  engine/image/test_image_compare.cpp engine/image/test_image_io.cpp
+  engine/probe/test_probe.cpp
+  engine/reference/test_reference.cpp
+  engine/profile/test_profile.cpp
+  # hard cases across the stages: the malformed-scene corpus, extreme inputs, hostile frames
+  engine/hard/test_hard_corpus.cpp engine/hard/test_hard_extremes.cpp engine/hard/test_hard_render.cpp)
 add_executable(wetcloth_engine_tests main.cpp support.cpp ${WETCLOTH_ENGINE_TESTS})
-target_link_libraries(wetcloth_engine_tests PRIVATE wetcloth_engine Catch2::Catch2 PkgConfig::OIIO TBB::tbb)
+target_link_libraries(wetcloth_engine_tests PRIVATE wetcloth_engine wetcloth_options Catch2::Catch2 PkgConfig::OIIO TBB::tbb)
 target_compile_definitions(wetcloth_engine_tests PRIVATE ${WETCLOTH_TEST_DEFINITIONS})
 target_link_libraries(wetcloth_engine_tests PRIVATE embree)  # test_probe.cpp provokes an Embree error
 catch_discover_tests(wetcloth_engine_tests TEST_PREFIX "engine: ")
 
 # apps/: the wetcloth command line, run as a user would.
-file(GLOB WETCLOTH_APP_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/app/test_*.cpp)
+set(WETCLOTH_APP_TESTS
+  app/test_cli.cpp app/test_cli_probe.cpp app/test_cli_profile.cpp app/test_cli_reference.cpp
+  app/test_cli_regressions.cpp)
 add_executable(wetcloth_app_tests main.cpp support.cpp ${WETCLOTH_APP_TESTS})
-target_link_libraries(wetcloth_app_tests PRIVATE wetcloth_engine Catch2::Catch2 PkgConfig::OIIO)
+target_link_libraries(wetcloth_app_tests PRIVATE wetcloth_engine wetcloth_options Catch2::Catch2 PkgConfig::OIIO)
 target_compile_definitions(wetcloth_app_tests PRIVATE ${WETCLOTH_TEST_DEFINITIONS})
 add_dependencies(wetcloth_app_tests wetcloth)
 catch_discover_tests(wetcloth_app_tests TEST_PREFIX "app: ")
 
-# Hard cases (issue 7): the generated malformed-scene corpus (tests/hard/) in the engine tests,
+# Hard cases: the generated malformed-scene corpus (tests/hard/) in the engine tests,
 # which also run the app on each case.
 if(NOT TARGET wetcloth_hard_corpus)
   add_subdirectory(hard)

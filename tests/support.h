@@ -1,8 +1,8 @@
 // Helpers shared by the engine and app tests.
 #pragma once
 
-#include "engine/pipeline.h"
-#include "engine/scene.h"
+#include "engine/pipeline/pipeline.h"
+#include "engine/scene/scene.h"
 
 #include <string>
 

@@ -2,7 +2,7 @@
 // files it left behind.
 #pragma once
 
-#include "engine/image_io.h"
+#include "engine/image/image_io.h"
 #include "tests/support.h"
 
 #include <catch2/catch.hpp>

@@ -2,8 +2,8 @@
 // of bad input (one line that names the problem, a non-zero exit, no output file left behind).
 #include "cli_helpers.h"
 
-#include "engine/image_io.h"
-#include "engine/pipeline.h"
+#include "engine/image/image_io.h"
+#include "engine/pipeline/pipeline.h"
 #include "tests/support.h"
 
 #include <catch2/catch.hpp>

@@ -2,7 +2,7 @@
 // refusal of a bad device file.
 #include "cli_helpers.h"
 
-#include "engine/image_io.h"
+#include "engine/image/image_io.h"
 
 #include <catch2/catch.hpp>
 

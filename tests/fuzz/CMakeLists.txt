@@ -31,10 +31,10 @@ function(wetcloth_fuzzer name)
 endfunction()
 
 wetcloth_fuzzer(wetcloth_fuzz_scene fuzz_scene.cpp)
-target_link_libraries(wetcloth_fuzz_scene PRIVATE wetcloth_engine wetcloth_hard_corpus)
+target_link_libraries(wetcloth_fuzz_scene PRIVATE wetcloth_options wetcloth_engine wetcloth_hard_corpus)
 
 wetcloth_fuzzer(wetcloth_fuzz_eval fuzz_eval.cpp ${CMAKE_SOURCE_DIR}/apps/commands.cpp)
-target_link_libraries(wetcloth_fuzz_eval PRIVATE wetcloth_engine CLI11::CLI11)
+target_link_libraries(wetcloth_fuzz_eval PRIVATE wetcloth_options wetcloth_engine CLI11::CLI11)
 
 wetcloth_fuzzer(wetcloth_fuzz_shade fuzz_shade.cpp)
-target_link_libraries(wetcloth_fuzz_shade PRIVATE wetcloth_material)
+target_link_libraries(wetcloth_fuzz_shade PRIVATE wetcloth_options wetcloth_material)

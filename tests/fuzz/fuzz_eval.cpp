@@ -4,7 +4,7 @@
 // Findings: any crash or sanitizer report, an exception other than wc::Error, or an output
 // value that is not finite (every accepted input is finite).
 #include "apps/commands.h"
-#include "engine/error.h"
+#include "engine/core/error.h"
 
 #include <cstdint>
 #include <cstdio>

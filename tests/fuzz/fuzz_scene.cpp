@@ -4,9 +4,9 @@
 // loads, rendered at 16x16 on one thread. Findings: any crash or sanitizer report, an exception
 // other than wc::Error, an error that is not one line starting with the file's path, or a
 // non-finite pixel.
-#include "engine/error.h"
-#include "engine/pipeline.h"
-#include "engine/scene.h"
+#include "engine/core/error.h"
+#include "engine/pipeline/pipeline.h"
+#include "engine/scene/scene.h"
 #include "tests/hard/corpus.h"
 
 #include <cmath>

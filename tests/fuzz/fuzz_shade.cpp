@@ -4,10 +4,10 @@
 // (uv, p, n, v as raw floats, NaN and infinity included; base colour mapped into [0, 1]).
 // Findings: any crash or sanitizer report, a radiance that is NaN, infinite, negative or above
 // the bound the model's clamps give, or M outside [0, 1].
-#include "material/brdf.h"
-#include "material/shade.h"
-#include "material/wet_mask.h"
-#include "material/wet_params.h"
+#include "wetcloth/material/brdf.h"
+#include "wetcloth/material/shade.h"
+#include "wetcloth/material/wet_mask.h"
+#include "wetcloth/material/wet_params.h"
 
 #include <glm/geometric.hpp>
 

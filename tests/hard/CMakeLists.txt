@@ -1,4 +1,4 @@
-# Hard cases (issue 7): the generated malformed-scene corpus and the child-process runner, used
+# Hard cases: the generated malformed-scene corpus and the child-process runner, used
 # by the engine tests, and wetcloth_corpus, which writes the corpus out (the fuzzers' seeds).
 # Included from tests/ and from tests/fuzz/, whichever comes first.
 add_library(wetcloth_hard_corpus STATIC corpus.cpp spawn.cpp)

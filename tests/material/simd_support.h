@@ -1,8 +1,8 @@
 // Helpers shared by the material tests that compare SIMD kernels with their scalar references.
 #pragma once
 
-#include "material/noise_simd.h"
-#include "material/shade.h"
+#include "wetcloth/material/noise_simd.h"
+#include "wetcloth/material/shade.h"
 
 #include <catch2/catch.hpp>
 

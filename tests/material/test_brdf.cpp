@@ -8,7 +8,8 @@
 #include <limits>
 #include <random>
 
-#include "material/brdf.h"
+#include "wetcloth/material/brdf.h"
+#include "wetcloth/material/colour.h"
 
 namespace {
 

@@ -14,11 +14,11 @@
 
 #include <glm/geometric.hpp>
 
-#include "material/brdf.h"
-#include "material/noise.h"
-#include "material/shade.h"
-#include "material/wet_mask.h"
-#include "material/wet_params.h"
+#include "wetcloth/material/brdf.h"
+#include "wetcloth/material/noise.h"
+#include "wetcloth/material/shade.h"
+#include "wetcloth/material/wet_mask.h"
+#include "wetcloth/material/wet_params.h"
 
 namespace {
 

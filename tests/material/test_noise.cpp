@@ -8,7 +8,7 @@
 #include <set>
 #include <vector>
 
-#include "material/noise.h"
+#include "wetcloth/material/noise.h"
 
 namespace {
 

@@ -13,8 +13,8 @@
 #include <string>
 #include <vector>
 
-#include "material/noise.h"
-#include "material/noise_simd.h"
+#include "wetcloth/material/noise.h"
+#include "wetcloth/material/noise_simd.h"
 
 namespace {
 
@@ -95,15 +95,20 @@ TEST_CASE("simd targets list the best first and ScopedSimdTarget forces and rest
     REQUIRE(!targets.empty());
     CHECK(std::string(targets.back().name) == "SCALAR");
     for (const auto& t : targets) {
-        INFO(t.name << " " << t.vector_bits << " bits: " << t.lookup);
+        INFO(t.name << " " << t.vector_bits << " bits");
         CHECK(t.vector_bits >= 32);
-        CHECK(std::string(t.lookup).size() > 0);
         // The list's description (from the target id) is what the target's own code reports.
         const wc::ScopedSimdTarget scope(t);
         const wc::SimdTarget active = wc::active_simd_target();
         CHECK(active.id == t.id);
         CHECK(active.vector_bits == t.vector_bits);
-        CHECK(std::string(active.lookup) == t.lookup);
+        // The noise module is compiled for the same targets: its code runs on the forced one.
+        const std::string lookup = wc::noise_lookup_name();
+        INFO("noise lookup: " << lookup);
+        if (std::string(t.name) == "AVX3_DL") CHECK(lookup == "byte permutes in registers (vpermi2b)");
+        else if (std::string(t.name) == "AVX3") CHECK(lookup == "word permutes in registers (vpermi2w)");
+        else if (std::string(t.name) == "SCALAR") CHECK(lookup == "scalar hash from pair tables, scalar floats");
+        else CHECK(lookup == "scalar hash from pair tables, vector floats");
     }
     CHECK(wc::active_simd_target().id == targets.front().id);
     {

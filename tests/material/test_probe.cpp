@@ -12,10 +12,10 @@
 #include <random>
 #include <vector>
 
-#include "material/brdf.h"
-#include "material/noise_simd.h"
-#include "material/probe.h"
-#include "material/probe_simd.h"
+#include "wetcloth/material/brdf.h"
+#include "wetcloth/material/noise_simd.h"
+#include "wetcloth/material/probe.h"
+#include "wetcloth/material/probe_simd.h"
 
 namespace {
 

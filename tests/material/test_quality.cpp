@@ -12,11 +12,11 @@
 #include <random>
 #include <vector>
 
-#include "material/brdf.h"
-#include "material/noise_simd.h"
-#include "material/shade.h"
-#include "material/shade_simd.h"
-#include "material/wet_mask.h"
+#include "wetcloth/material/brdf.h"
+#include "wetcloth/material/noise_simd.h"
+#include "wetcloth/material/shade.h"
+#include "wetcloth/material/shade_simd.h"
+#include "wetcloth/material/wet_mask.h"
 
 namespace {
 

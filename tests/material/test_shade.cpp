@@ -5,9 +5,9 @@
 #include <random>
 #include <vector>
 
-#include "material/brdf.h"
-#include "material/shade.h"
-#include "material/wet_mask.h"
+#include "wetcloth/material/brdf.h"
+#include "wetcloth/material/shade.h"
+#include "wetcloth/material/wet_mask.h"
 
 namespace {
 

@@ -10,10 +10,10 @@
 #include <random>
 #include <vector>
 
-#include "material/noise_simd.h"
-#include "material/shade.h"
-#include "material/shade_simd.h"
-#include "material/wet_mask.h"
+#include "wetcloth/material/noise_simd.h"
+#include "wetcloth/material/shade.h"
+#include "wetcloth/material/shade_simd.h"
+#include "wetcloth/material/wet_mask.h"
 
 namespace {
 

@@ -5,8 +5,8 @@
 #include <limits>
 #include <random>
 
-#include "material/noise.h"
-#include "material/wet_mask.h"
+#include "wetcloth/material/noise.h"
+#include "wetcloth/material/wet_mask.h"
 
 namespace {
 

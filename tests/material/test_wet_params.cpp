@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "material/wet_params.h"
+#include "wetcloth/material/wet_params.h"
 
 namespace {
 

@@ -10,9 +10,9 @@
 #include <random>
 #include <vector>
 
-#include "material/noise_simd.h"
-#include "material/wet_mask.h"
-#include "material/wet_params.h"
+#include "wetcloth/material/noise_simd.h"
+#include "wetcloth/material/wet_mask.h"
+#include "wetcloth/material/wet_params.h"
 
 namespace {
 

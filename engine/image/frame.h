@@ -1,0 +1,71 @@
+// A rendered frame and what it cost: the linear framebuffer the image writers and the metrics
+// read, the deterministic work counters, the stage timings and the per-block cost profile.
+// The renderer (engine/pipeline) fills it; nothing here depends on the renderer.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+namespace wc {
+
+// Deterministic work counters of one frame (identical for any thread count).
+struct FrameCounters {
+    uint64_t triangles_in = 0;        // source triangles submitted
+    uint64_t triangles_nonfinite = 0; // dropped: NaN/Inf position after the vertex stage
+    uint64_t triangles_culled = 0;    // outside the frustum, back-facing, zero area or between pixel centres
+    uint64_t triangles_clipped = 0;   // source triangles that needed homogeneous clipping
+    uint64_t triangles_out_of_range = 0;  // refused: clip coordinates beyond kMaxClipRatio times w
+    uint64_t triangles_setup = 0;     // triangles rasterized (after clipping, so may exceed triangles_in)
+    uint64_t bin_entries = 0;         // (triangle, tile) pairs
+    uint64_t tiles_touched = 0;       // tiles with at least one binned triangle
+    uint64_t blocks_touched = 0;      // 8x8 blocks whose coverage was evaluated
+    uint64_t covered_pixels = 0;      // fragments inside a triangle (before the depth test)
+    uint64_t shaded_pixels = 0;       // visible pixels, each shaded exactly once
+    uint64_t helper_pixels = 0;       // 2x2 quad lanes interpolated for derivatives only
+    uint64_t wet_material_pixels = 0; // shaded pixels of wet materials
+    uint64_t wet_pixels = 0;          // of those, pixels with M > 0
+    uint64_t probe_pixels = 0;        // shaded pixels that sampled a probe (probe mode)
+    uint64_t noise_evaluations = 0;   // 3D Perlin evaluations: (O + 2) per wet-material pixel
+    uint64_t texel_fetches = 0;       // texels read: 4 per bilinear sample, 8 per trilinear
+    uint64_t framebuffer_bytes = 0;   // bytes written to the linear float RGB framebuffer
+
+    bool operator==(const FrameCounters&) const = default;
+};
+
+// Wall time of each stage of one frame, in milliseconds. The front-end stages are timed as a
+// whole; the per-tile stages are the sum over worker threads of time spent in each, so
+// `raster + gather + shade + write` relates to `tiles` by the thread count.
+struct FrameTimings {
+    double vertex_ms = 0, setup_bin_ms = 0, merge_ms = 0, tiles_ms = 0, total_ms = 0;
+    double raster_thread_ms = 0, gather_thread_ms = 0, shade_thread_ms = 0, write_thread_ms = 0;
+};
+
+// Per-frame cost profile (RenderSettings::profile). Blocks are the rasterizer's 8x8 blocks in
+// image space, row-major, blocks_x = ceil(width / 8). A block's time is a model built from
+// batch timers, never from a timer per pixel: each shading batch's time (texture, mask, BRDF,
+// probe, write) is split evenly over its pixels; each tile's raster time over its blocks in
+// proportion to the triangles whose bounds overlap each block.
+struct BlockCost {
+    float time_ns = 0.0f;
+    uint32_t triangles = 0;  // binned triangles whose bounds overlap the block
+    uint32_t covered = 0, shaded = 0, helper = 0, wet = 0;
+};
+struct FrameProfile {
+    int blocks_x = 0, blocks_y = 0;
+    std::vector<BlockCost> blocks;
+    // Thread-milliseconds of the shading stage's parts (their sum is FrameTimings'
+    // shade_thread_ms).
+    double texture_ms = 0, mask_noise_ms = 0, threshold_noise_ms = 0, brdf_ms = 0, probe_ms = 0;
+};
+
+// A rendered frame: linear radiance (before exposure), RGB interleaved, rows top to bottom.
+struct Frame {
+    int width = 0, height = 0;
+    float exposure = 1.0f;
+    std::vector<float> rgb;
+    FrameCounters counters;
+    FrameTimings timings;
+    FrameProfile profile;  // filled when RenderSettings::profile
+};
+
+}  // namespace wc

@@ -1,0 +1,388 @@
+// Highway versions of the tile kernels, compiled once per SIMD target (foreach_target) and
+// chosen at run time. They evaluate the scalar references' float formulas in the same order
+// (no FMA: -ffp-contract=off, and Mul/Add rather than MulAdd), so both give the same bits.
+#include "engine/raster/tile_kernels.h"
+#include "engine/raster/tile_kernels_internal.h"
+
+#include <cfloat>
+#include <cstdlib>
+#include <cstring>
+
+#undef HWY_TARGET_INCLUDE
+#define HWY_TARGET_INCLUDE "engine/raster/tile_kernels.cpp"
+#include <hwy/foreach_target.h>  // IWYU pragma: keep
+#include <hwy/cache_control.h>
+#include <hwy/highway.h>
+
+HWY_BEFORE_NAMESPACE();
+namespace wc {
+namespace HWY_NAMESPACE {
+namespace hn = hwy::HWY_NAMESPACE;
+
+// Mask bits of one vector of lanes, as the low bits of a uint64. The bits are read back with the
+// width StoreMaskBits wrote: a wider load spanning that store and older bytes defeats store
+// forwarding and stalls (it did, once per gathered vector).
+template <class D, class M>
+HWY_INLINE uint64_t mask_bits(D d, M m) {
+    constexpr size_t kBytes = (hn::MaxLanes(D()) + 7) / 8;
+    uint8_t bytes[8];
+    hn::StoreMaskBits(d, m, bytes);
+    uint64_t bits = 0;
+    std::memcpy(&bits, bytes, kBytes);
+    const size_t n = hn::Lanes(d);
+    return n >= 64 ? bits : bits & ((uint64_t(1) << n) - 1);
+}
+
+// A triangle's depth plane and id, broadcast once for all its vectors.
+template <class DF>
+struct DepthPlane {
+    hn::Vec<DF> z0, z_dx, z_dy, minus_one, id;
+    DepthPlane(DF df, const SetupTriangle& tri, uint32_t triangle_id)
+        : z0(hn::Set(df, tri.z0)), z_dx(hn::Set(df, tri.z_dx)), z_dy(hn::Set(df, tri.z_dy)),
+          minus_one(hn::Set(df, -1.0f)),
+          id(hn::BitCast(df, hn::Set(hn::RebindToSigned<DF>(), int32_t(triangle_id)))) {}
+};
+
+// The end of both raster paths for one vector of a block (pixels j ..): counts the covered
+// lanes `m`, then the depth test (LESS, z >= -1) at z = (z0 + z_dx fx) + z_dy fy, fx and fy the
+// lanes' offsets from the triangle's corner, stores depth and id where it passes.
+template <class DI, class DF>
+HWY_INLINE void DepthTestVector(DI di, DF df, const DepthPlane<DF>& plane, hn::Mask<DI> m, hn::Vec<DI> fx_int,
+                                hn::Vec<DI> fy_int, float* dblock, float* iblock, size_t j, int block,
+                                RasterCounts& counts) {
+    const size_t covered = hn::CountTrue(di, m);
+    counts.covered += covered;
+    if (counts.block_covered) counts.block_covered[block] += uint32_t(covered);
+    const auto fx = hn::ConvertTo(df, fx_int), fy = hn::ConvertTo(df, fy_int);
+    const auto z = hn::Add(hn::Add(plane.z0, hn::Mul(plane.z_dx, fx)), hn::Mul(plane.z_dy, fy));
+    const auto old = hn::LoadU(df, dblock + j);
+    const auto pass = hn::And(hn::RebindMask(df, m), hn::And(hn::Lt(z, old), hn::Ge(z, plane.minus_one)));
+    hn::StoreU(hn::IfThenElse(pass, z, old), df, dblock + j);
+    hn::StoreU(hn::IfThenElse(pass, plane.id, hn::LoadU(df, iblock + j)), df, iblock + j);
+}
+
+HWY_INLINE void RasterTriangle(const SetupTriangle& tri, uint32_t id, const TileRegion& tile, float* depth,
+                               uint32_t* ids, RasterCounts& counts) {
+    const hn::ScalableTag<int32_t> di;
+    const hn::ScalableTag<float> df;
+    const size_t N = hn::Lanes(di);
+    const detail::LocalBounds lb = detail::local_bounds(tri, tile);
+    if (lb.empty()) return;
+    const auto iota = hn::Iota(di, 0);
+    const auto seven = hn::Set(di, 7);
+    const DepthPlane<hn::ScalableTag<float>> plane(df, tri, id);
+    constexpr int64_t kInt32Safe = int64_t(1) << 27;  // 14 steps of this stay inside int32
+    // Per edge, a x + b y at each lane's column and row within its vector; a vector starting at
+    // block pixel j adds a (j & 7) + b (j >> 3) (j & 7 is 0 for 8+ lanes, so columns stay < 8).
+    const auto lane_col = hn::And(iota, seven), lane_row = hn::ShiftRight<3>(iota);
+    hn::Vec<decltype(di)> step[3];
+    for (int k = 0; k < 3; ++k)
+        step[k] = hn::Add(hn::Mul(hn::Set(di, int32_t(std::clamp<int64_t>(tri.a[k], -kInt32Safe, kInt32Safe))), lane_col),
+                          hn::Mul(hn::Set(di, int32_t(std::clamp<int64_t>(tri.b[k], -kInt32Safe, kInt32Safe))), lane_row));
+    // A small triangle (every edge at most 16 pixels along x and y: the bench cloth's are ~3)
+    // has |E| < 2^26 anywhere in the blocks it touches, so each block evaluates all three edges
+    // per pixel in int32 without the per-edge accept / reject classification, whose branches
+    // cost more than the vector compares they save on so few pixels.
+    constexpr int64_t kSmallEdge = int64_t(16) * kSubpixelOne * kSubpixelOne;
+    bool small = true;
+    for (int k = 0; k < 3; ++k) small &= std::llabs(tri.a[k]) <= kSmallEdge && std::llabs(tri.b[k]) <= kSmallEdge;
+    if (small) {
+        // No data-dependent branch per block or vector either: an empty block or vector costs a
+        // masked update that changes nothing, cheaper than the mispredictions of skipping it.
+        for (int by = lb.ly0 >> 3; by <= lb.ly1 >> 3; ++by) {
+            const size_t row_first = size_t(std::max(lb.ly0 - by * kBlockSize, 0));
+            const size_t row_last = size_t(std::min(lb.ly1 - by * kBlockSize, kBlockSize - 1));
+            const auto r0 = hn::Set(di, lb.ly0 - by * kBlockSize - 1), r1 = hn::Set(di, lb.ly1 - by * kBlockSize + 1);
+            const int Y0 = tile.y0 + by * kBlockSize;
+            const auto oy = hn::Set(di, Y0 - tri.min_y);
+            for (int bx = lb.lx0 >> 3; bx <= lb.lx1 >> 3; ++bx) {
+                const int X0 = tile.x0 + bx * kBlockSize;
+                const int block = by * kBlocksPerTile + bx;
+                ++counts.blocks;
+                if (counts.block_triangles) ++counts.block_triangles[block];
+                const auto c0 = hn::Set(di, lb.lx0 - bx * kBlockSize - 1), c1 = hn::Set(di, lb.lx1 - bx * kBlockSize + 1);
+                const auto ox = hn::Set(di, X0 - tri.min_x);
+                int32_t e0[3];
+                for (int k = 0; k < 3; ++k) e0[k] = int32_t(tri.a[k] * X0 + tri.b[k] * Y0 + tri.c[k]);
+                float* dblock = depth + block * 64;
+                float* iblock = reinterpret_cast<float*>(ids) + block * 64;
+                for (size_t j = row_first * 8 / N * N; j < row_last * 8 + 8; j += N) {
+                    const auto p = hn::Add(iota, hn::Set(di, int32_t(j)));
+                    const auto col = hn::And(p, seven), row = hn::ShiftRight<3>(p);
+                    auto m = hn::And(hn::And(hn::Gt(col, c0), hn::Lt(col, c1)), hn::And(hn::Gt(row, r0), hn::Lt(row, r1)));
+                    for (int k = 0; k < 3; ++k) {
+                        const int32_t start = e0[k] + int32_t(tri.a[k]) * int32_t(j & 7) + int32_t(tri.b[k]) * int32_t(j >> 3);
+                        m = hn::And(m, hn::Gt(hn::Add(hn::Set(di, start), step[k]), hn::Set(di, -1)));
+                    }
+                    DepthTestVector(di, df, plane, m, hn::Add(ox, col), hn::Add(oy, row), dblock, iblock, j, block,
+                                    counts);
+                }
+            }
+        }
+        return;
+    }
+    for (int by = lb.ly0 >> 3; by <= lb.ly1 >> 3; ++by)
+        for (int bx = lb.lx0 >> 3; bx <= lb.lx1 >> 3; ++bx) {
+            const int X0 = tile.x0 + bx * kBlockSize, Y0 = tile.y0 + by * kBlockSize;
+            ++counts.blocks;
+            if (counts.block_triangles) ++counts.block_triangles[by * kBlocksPerTile + bx];
+            // Per edge: reject, accept, or evaluate per pixel in int32 (exact: the edge crosses the
+            // block, so its values span less than 14 steps).
+            int64_t e0[3];
+            bool partial[3];
+            bool rejected = false, wide = false;
+            for (int k = 0; k < 3; ++k) {
+                int64_t a = tri.a[k], b = tri.b[k];
+                e0[k] = a * X0 + b * Y0 + tri.c[k];
+                int64_t lo = e0[k] + std::min<int64_t>(0, 7 * a) + std::min<int64_t>(0, 7 * b);
+                int64_t hi = e0[k] + std::max<int64_t>(0, 7 * a) + std::max<int64_t>(0, 7 * b);
+                rejected |= hi < 0;
+                partial[k] = lo < 0;
+                wide |= partial[k] && (std::llabs(a) > kInt32Safe || std::llabs(b) > kInt32Safe);
+            }
+            if (rejected) continue;
+            uint64_t wide_mask = ~uint64_t(0);
+            if (wide) wide_mask = block_coverage(tri, X0, Y0);  // huge triangle's edge: int64 reference
+            // Highway 1.0 has only Gt/Lt for integers: the bounds are widened by one.
+            const auto c0 = hn::Set(di, lb.lx0 - bx * kBlockSize - 1), c1 = hn::Set(di, lb.lx1 - bx * kBlockSize + 1);
+            const auto r0 = hn::Set(di, lb.ly0 - by * kBlockSize - 1), r1 = hn::Set(di, lb.ly1 - by * kBlockSize + 1);
+            const auto ox = hn::Set(di, X0 - tri.min_x), oy = hn::Set(di, Y0 - tri.min_y);
+            float* dblock = depth + (by * kBlocksPerTile + bx) * 64;
+            float* iblock = reinterpret_cast<float*>(ids) + (by * kBlocksPerTile + bx) * 64;
+            // Only the vectors holding the bounds' rows of this block.
+            const size_t row_first = size_t(std::max(lb.ly0 - by * kBlockSize, 0));
+            const size_t row_last = size_t(std::min(lb.ly1 - by * kBlockSize, kBlockSize - 1));
+            for (size_t j = row_first * 8 / N * N; j < row_last * 8 + 8; j += N) {
+                const auto p = hn::Add(iota, hn::Set(di, int32_t(j)));
+                const auto col = hn::And(p, seven), row = hn::ShiftRight<3>(p);
+                auto m = hn::And(hn::And(hn::Gt(col, c0), hn::Lt(col, c1)), hn::And(hn::Gt(row, r0), hn::Lt(row, r1)));
+                if (wide) {
+                    uint8_t bits[8];
+                    const uint64_t lanes = wide_mask >> j;
+                    std::memcpy(bits, &lanes, 8);
+                    m = hn::And(m, hn::LoadMaskBits(di, bits));
+                } else {
+                    for (int k = 0; k < 3; ++k) {
+                        if (!partial[k]) continue;
+                        const int64_t start = e0[k] + tri.a[k] * int64_t(j & 7) + tri.b[k] * int64_t(j >> 3);
+                        const auto e = hn::Add(hn::Set(di, int32_t(start)), step[k]);
+                        m = hn::And(m, hn::Gt(e, hn::Set(di, -1)));
+                    }
+                }
+                DepthTestVector(di, df, plane, m, hn::Add(ox, col), hn::Add(oy, row), dblock, iblock, j,
+                                by * kBlocksPerTile + bx, counts);
+            }
+        }
+}
+
+void RasterTriangles(const SetupTriangle* const* tris, uint32_t count, const TileRegion& tile, float* depth,
+                     uint32_t* ids, RasterCounts& counts) {
+    constexpr uint32_t kAhead = 8;
+    for (uint32_t k = 0; k < count; ++k) {
+        if (k + kAhead < count) {
+            const char* next = reinterpret_cast<const char*>(tris[k + kAhead]);
+            for (size_t line = 0; line < sizeof(SetupTriangle); line += 64) hwy::Prefetch(next + line);
+        }
+        RasterTriangle(*tris[k], k, tile, depth, ids, counts);
+    }
+}
+
+// Perspective-correct source barycentrics, the vector twin of pixel_bary.
+template <class DF, class VF>
+HWY_INLINE void VecBary(DF df, const SetupTriangle& t, VF fx, VF fy, VF& b0, VF& b1, VF& b2) {
+    const auto l1 = hn::Add(hn::Add(hn::Set(df, t.l1_0), hn::Mul(hn::Set(df, t.l1_dx), fx)), hn::Mul(hn::Set(df, t.l1_dy), fy));
+    const auto l2 = hn::Add(hn::Add(hn::Set(df, t.l2_0), hn::Mul(hn::Set(df, t.l2_dx), fx)), hn::Mul(hn::Set(df, t.l2_dy), fy));
+    const auto l0 = hn::Sub(hn::Sub(hn::Set(df, 1.0f), l1), l2);
+    const auto q0 = hn::Mul(l0, hn::Set(df, t.inv_w[0]));
+    const auto q1 = hn::Mul(l1, hn::Set(df, t.inv_w[1]));
+    const auto q2 = hn::Mul(l2, hn::Set(df, t.inv_w[2]));
+    const auto s = hn::Add(hn::Add(q0, q1), q2);
+    const auto ok = hn::Gt(hn::Abs(s), hn::Set(df, FLT_MIN));
+    const auto r = hn::Div(hn::Set(df, 1.0f), s);
+    b0 = hn::IfThenElse(ok, hn::Mul(q0, r), l0);
+    b1 = hn::IfThenElse(ok, hn::Mul(q1, r), l1);
+    b2 = hn::IfThenElse(ok, hn::Mul(q2, r), l2);
+    if (t.clipped) {
+        const glm::vec3* S = t.source_bary;
+        const auto c0 = hn::Add(hn::Add(hn::Mul(b0, hn::Set(df, S[0].x)), hn::Mul(b1, hn::Set(df, S[1].x))), hn::Mul(b2, hn::Set(df, S[2].x)));
+        const auto c1 = hn::Add(hn::Add(hn::Mul(b0, hn::Set(df, S[0].y)), hn::Mul(b1, hn::Set(df, S[1].y))), hn::Mul(b2, hn::Set(df, S[2].y)));
+        const auto c2 = hn::Add(hn::Add(hn::Mul(b0, hn::Set(df, S[0].z)), hn::Mul(b1, hn::Set(df, S[1].z))), hn::Mul(b2, hn::Set(df, S[2].z)));
+        b0 = c0, b1 = c1, b2 = c2;
+    }
+}
+
+template <class DF, class VF>
+HWY_INLINE VF VecLerp3(DF df, VF b0, VF b1, VF b2, float a0, float a1, float a2) {
+    return hn::Add(hn::Add(hn::Mul(b0, hn::Set(df, a0)), hn::Mul(b1, hn::Set(df, a1))), hn::Mul(b2, hn::Set(df, a2)));
+}
+
+// Two passes: first the visible pixels' indices are packed into batch.pixel (per block, so the
+// helper tally sees each block's mask), then the attributes are evaluated over that packed list
+// in full vectors. A triangle of a few pixels spread over several blocks and rows then costs one
+// vector of interpolation rather than one per row pair and block it touches.
+void GatherTriangle(const wc::GatherTriangle& g, uint32_t id, const TileRegion& tile, const uint32_t* ids,
+                    GatherBatch& batch, GatherCounts& counts) {
+    const hn::ScalableTag<int32_t> di;
+    const hn::ScalableTag<float> df;
+    const size_t N = hn::Lanes(di);
+    const SetupTriangle& t = *g.setup;
+    const detail::LocalBounds lb = detail::local_bounds(t, tile);
+    if (lb.empty()) return;
+    const auto iota = hn::Iota(di, 0);
+    const auto id_v = hn::Set(di, int32_t(id));
+    const uint32_t first = batch.count;
+    int32_t* pixel = reinterpret_cast<int32_t*>(batch.pixel);
+    uint32_t end = first;
+    // The first N packed indices are also kept in a register: reloading them from the batch
+    // would read one vector spanning several just-written ones, which store forwarding cannot
+    // serve (a stall of tens of cycles on a triangle of a few pixels).
+    auto packed = hn::Zero(di);
+    const auto lane_mask = hn::Set(di, int32_t(N - 1));
+    for (int by = lb.ly0 >> 3; by <= lb.ly1 >> 3; ++by)
+        for (int bx = lb.lx0 >> 3; bx <= lb.lx1 >> 3; ++bx) {
+            const int block = by * kBlocksPerTile + bx;
+            const int32_t* iblock = reinterpret_cast<const int32_t*>(ids) + block * 64;
+            uint64_t visible = 0;
+            const size_t row_first = size_t(std::max(lb.ly0 - by * kBlockSize, 0));
+            const size_t row_last = size_t(std::min(lb.ly1 - by * kBlockSize, kBlockSize - 1));
+            for (size_t j = row_first * 8 / N * N; j < row_last * 8 + 8; j += N) {
+                // No branch on an empty vector: mispredicting it costs more than the no-op store.
+                const auto m = hn::Eq(hn::LoadU(di, iblock + j), id_v);
+                visible |= mask_bits(di, m) << j;
+                // The register form of Compress and a full-vector store: AVX-512's compress-to-memory
+                // is microcoded and slow on Zen 4. The batch is padded for the lanes past the count.
+                const auto run = hn::Compress(hn::Add(iota, hn::Set(di, int32_t(block * 64 + j))), m);
+                hn::StoreU(run, di, pixel + end);
+                // Lanes from (end - first) on take the run, rotated to start there.
+                const auto filled = hn::Set(di, int32_t(end - first));
+                const auto rotated = hn::TableLookupLanes(run, hn::IndicesFromVec(di, hn::And(hn::Sub(iota, filled), lane_mask)));
+                packed = hn::IfThenElse(hn::Gt(iota, hn::Sub(filled, hn::Set(di, 1))), rotated, packed);
+                end += uint32_t(hn::CountTrue(di, m));
+            }
+            const int n = std::popcount(visible);
+            counts.shaded += n;
+            counts.helpers += 4 * detail::quads_touched(visible) - n;
+            if (counts.block_helpers) counts.block_helpers[block] += uint32_t(4 * detail::quads_touched(visible) - n);
+        }
+    batch.count = end;
+    if (end == first) return;
+    // The packed pixels' offsets from the triangle's corner (the reference's fx, fy: exact
+    // integers, so the same floats). Lanes past `end` compute on stale indices into the padding.
+    const auto seven = hn::Set(di, 7);
+    const auto one = hn::Set(df, 1.0f);
+    const auto ox = hn::Set(di, tile.x0 - t.min_x), oy = hn::Set(di, tile.y0 - t.min_y);
+    for (uint32_t k = first; k < end; k += uint32_t(N)) {
+        const auto p = end - first <= N ? packed : hn::LoadU(di, pixel + k);
+        const auto block = hn::ShiftRight<6>(p);
+        const auto lx = hn::Add(hn::ShiftLeft<3>(hn::And(block, seven)), hn::And(p, seven));
+        const auto ly = hn::Add(hn::ShiftLeft<3>(hn::ShiftRight<3>(block)), hn::And(hn::ShiftRight<3>(p), seven));
+        const auto fx = hn::ConvertTo(df, hn::Add(ox, lx));
+        const auto fy = hn::ConvertTo(df, hn::Add(oy, ly));
+        hn::Vec<decltype(df)> b0, b1, b2;
+        VecBary(df, t, fx, fy, b0, b1, b2);
+        const GatherVertex &A = *g.vertex[0], &B = *g.vertex[1], &C = *g.vertex[2];
+        const auto u = VecLerp3(df, b0, b1, b2, A.u, B.u, C.u);
+        const auto v = VecLerp3(df, b0, b1, b2, A.v, B.v, C.v);
+        if (g.needs_uv) {
+            hn::StoreU(u, df, batch.u + k);
+            hn::StoreU(v, df, batch.v + k);
+        }
+        if (g.has_static) hn::StoreU(VecLerp3(df, b0, b1, b2, A.st, B.st, C.st), df, batch.st + k);
+        if (g.needs_position) {
+            hn::StoreU(VecLerp3(df, b0, b1, b2, A.p[0], B.p[0], C.p[0]), df, batch.px + k);
+            hn::StoreU(VecLerp3(df, b0, b1, b2, A.p[1], B.p[1], C.p[1]), df, batch.py + k);
+            hn::StoreU(VecLerp3(df, b0, b1, b2, A.p[2], B.p[2], C.p[2]), df, batch.pz + k);
+        }
+        const auto sign = hn::Set(df, g.normal_sign);
+        hn::StoreU(hn::Mul(sign, VecLerp3(df, b0, b1, b2, A.n[0], B.n[0], C.n[0])), df, batch.nx + k);
+        hn::StoreU(hn::Mul(sign, VecLerp3(df, b0, b1, b2, A.n[1], B.n[1], C.n[1])), df, batch.ny + k);
+        hn::StoreU(hn::Mul(sign, VecLerp3(df, b0, b1, b2, A.n[2], B.n[2], C.n[2])), df, batch.nz + k);
+        hn::StoreU(hn::Sub(hn::Set(df, g.camera[0]), VecLerp3(df, b0, b1, b2, A.wp[0], B.wp[0], C.wp[0])), df, batch.vx + k);
+        hn::StoreU(hn::Sub(hn::Set(df, g.camera[1]), VecLerp3(df, b0, b1, b2, A.wp[1], B.wp[1], C.wp[1])), df, batch.vy + k);
+        hn::StoreU(hn::Sub(hn::Set(df, g.camera[2]), VecLerp3(df, b0, b1, b2, A.wp[2], B.wp[2], C.wp[2])), df, batch.vz + k);
+        if (g.derivatives) {
+            hn::Vec<decltype(df)> x0, x1, x2, y0, y1, y2;
+            VecBary(df, t, hn::Add(fx, one), fy, x0, x1, x2);
+            VecBary(df, t, fx, hn::Add(fy, one), y0, y1, y2);
+            hn::StoreU(hn::Sub(VecLerp3(df, x0, x1, x2, A.u, B.u, C.u), u), df, batch.dudx + k);
+            hn::StoreU(hn::Sub(VecLerp3(df, x0, x1, x2, A.v, B.v, C.v), v), df, batch.dvdx + k);
+            hn::StoreU(hn::Sub(VecLerp3(df, y0, y1, y2, A.u, B.u, C.u), u), df, batch.dudy + k);
+            hn::StoreU(hn::Sub(VecLerp3(df, y0, y1, y2, A.v, B.v, C.v), v), df, batch.dvdy + k);
+        }
+    }
+}
+
+// One vector of a tile row from block-major planes, starting at plane index p: up to 8 lanes
+// lie in one block row; 16 (AVX-512) are two blocks' rows, 64 entries apart.
+template <class D, typename T>
+HWY_INLINE hn::Vec<D> LoadTileRow(D d, const T* plane, int p) {
+    if constexpr (hn::MaxLanes(D()) <= 8) {
+        return hn::LoadU(d, plane + p);
+    }
+#if HWY_TARGET != HWY_SCALAR  // no Combine there (and never more than one lane)
+    else {
+        const hn::Half<D> dh;
+        return hn::Combine(d, hn::LoadU(dh, plane + p + 64), hn::LoadU(dh, plane + p));
+    }
+#endif
+}
+
+// One vector of a tile row blended with the background where nothing was drawn, interleaved
+// into the framebuffer row at `out`.
+template <class DF>
+HWY_INLINE void ResolveRowVector(DF df, const uint32_t* ids, const float* r, const float* g, const float* b, int p,
+                                 const float background[3], float* out) {
+    const hn::RebindToSigned<DF> di;
+    const auto drawn_ids = LoadTileRow(di, reinterpret_cast<const int32_t*>(ids), p);
+    const auto empty = hn::RebindMask(df, hn::Eq(drawn_ids, hn::Set(di, int32_t(kNoTriangle))));
+    hn::StoreInterleaved3(hn::IfThenElse(empty, hn::Set(df, background[0]), LoadTileRow(df, r, p)),
+                          hn::IfThenElse(empty, hn::Set(df, background[1]), LoadTileRow(df, g, p)),
+                          hn::IfThenElse(empty, hn::Set(df, background[2]), LoadTileRow(df, b, p)), df, out);
+}
+
+// One interleaved store per vector into each framebuffer row: 16 pixels (two blocks' rows) where
+// vectors hold 16 floats, then 8 or fewer, then single pixels for the row's tail.
+void ResolveTile(const TileRegion& tile, const uint32_t* ids, const float* r, const float* g, const float* b,
+                 const float background[3], float* frame_rgb, int frame_width) {
+    const hn::CappedTag<float, 16> d16;  // 16 lanes only on AVX-512
+    const hn::CappedTag<float, 8> d8;
+    const int N = int(hn::Lanes(d8));
+    for (int ly = 0; ly < tile.height; ++ly) {
+        float* row = frame_rgb + (size_t(tile.y0 + ly) * size_t(frame_width) + size_t(tile.x0)) * 3;
+        int lx = 0;
+        if constexpr (hn::MaxLanes(hn::CappedTag<float, 16>()) == 16)
+            for (; lx + 16 <= tile.width; lx += 16)  // lx is a multiple of 16: two whole blocks
+                ResolveRowVector(d16, ids, r, g, b, tile_pixel_index(lx, ly), background, row + 3 * lx);
+        for (; lx + N <= tile.width; lx += N)
+            ResolveRowVector(d8, ids, r, g, b, tile_pixel_index(lx, ly), background, row + 3 * lx);
+        for (; lx < tile.width; ++lx)
+            detail::resolve_pixel(ids, r, g, b, tile_pixel_index(lx, ly), background, row + 3 * lx);
+    }
+}
+
+}  // namespace HWY_NAMESPACE
+}  // namespace wc
+HWY_AFTER_NAMESPACE();
+
+#if HWY_ONCE
+namespace wc {
+HWY_EXPORT(RasterTriangles);
+HWY_EXPORT(GatherTriangle);
+HWY_EXPORT(ResolveTile);
+
+void resolve_tile(const TileRegion& tile, const uint32_t* ids, const float* r, const float* g, const float* b,
+                  const float background[3], float* frame_rgb, int frame_width) {
+    HWY_DYNAMIC_DISPATCH(ResolveTile)(tile, ids, r, g, b, background, frame_rgb, frame_width);
+}
+
+void raster_triangles(const SetupTriangle* const* tris, uint32_t count, const TileRegion& tile, float* depth,
+                      uint32_t* ids, RasterCounts& counts) {
+    HWY_DYNAMIC_DISPATCH(RasterTriangles)(tris, count, tile, depth, ids, counts);
+}
+
+void gather_triangle(const GatherTriangle& g, uint32_t id, const TileRegion& tile, const uint32_t* ids,
+                     GatherBatch& batch, GatherCounts& counts) {
+    HWY_DYNAMIC_DISPATCH(GatherTriangle)(g, id, tile, ids, batch, counts);
+}
+}  // namespace wc
+#endif

@@ -1,0 +1,38 @@
+// Pieces shared by the scalar and SIMD tile kernels (private to engine/tile_kernels*.cpp).
+#pragma once
+
+#include "engine/raster/tile_kernels.h"
+
+#include <algorithm>
+#include <bit>
+#include <cstdint>
+
+namespace wc::detail {
+
+// Tile-local bounds of a triangle (inclusive); empty when lx0 > lx1 or ly0 > ly1.
+struct LocalBounds {
+    int lx0, ly0, lx1, ly1;
+    bool empty() const { return lx0 > lx1 || ly0 > ly1; }
+};
+inline LocalBounds local_bounds(const SetupTriangle& tri, const TileRegion& tile) {
+    return {std::max(tri.min_x - tile.x0, 0), std::max(tri.min_y - tile.y0, 0),
+            std::min(tri.max_x - tile.x0, tile.width - 1), std::min(tri.max_y - tile.y0, tile.height - 1)};
+}
+
+// 2x2 quads of an 8x8 block touched by a 64-bit row-major pixel mask.
+inline int quads_touched(uint64_t mask) {
+    uint64_t pairs = (mask | (mask >> 1)) & 0x5555555555555555ull;   // even columns
+    uint64_t quads = (pairs | (pairs >> 8)) & 0x00ff00ff00ff00ffull;  // even rows
+    return std::popcount(quads);
+}
+
+// One framebuffer pixel of a tile's resolve: its colour from the planes, or the background.
+inline void resolve_pixel(const uint32_t* ids, const float* r, const float* g, const float* b, int p,
+                          const float background[3], float* out) {
+    const bool drawn = ids[p] != kNoTriangle;
+    out[0] = drawn ? r[p] : background[0];
+    out[1] = drawn ? g[p] : background[1];
+    out[2] = drawn ? b[p] : background[2];
+}
+
+}  // namespace wc::detail
