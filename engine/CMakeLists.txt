@@ -1,8 +1,9 @@
 # engine/: one folder per stage or concern, in the order the data flows (README "Layout").
 # Depends on material/ (down) and never on apps/ or perf/ (up).
 set(WETCLOTH_ENGINE_SOURCES
-  # core: the one error type, named values, guarded file reads, staged (atomic) writes
-  core/fs_guard.cpp core/staged_file.cpp
+  # core: the one error type, one-line text, JSON fields, named values, guarded file reads,
+  # staged (atomic) writes
+  core/fs_guard.cpp core/staged_file.cpp core/text.cpp core/json_fields.cpp
   # scene: the in-memory scene, textures, the built-in scene
   scene/scene.cpp scene/texture.cpp scene/default_scene.cpp
   # gltf: the glTF 2.0 loader

@@ -20,6 +20,7 @@
 //   images up to 16384 pixels a side and 16 Mpx.
 // - File access is confined to the scene file's folder (engine/fs_guard.h).
 #include "engine/core/error.h"
+#include "engine/core/text.h"
 #include "engine/core/fs_guard.h"
 #include "engine/scene/scene.h"
 #include "wetcloth/material/wet_params.h"
@@ -64,29 +65,6 @@ constexpr uint64_t kMaxImagePixels = uint64_t{1} << 24;  // 16 Mpx: 256 MiB as f
 constexpr uint32_t kGlbMagic = 0x46546C67;  // "glTF"
 constexpr uint32_t kGlbJson = 0x4E4F534A;   // "JSON"
 constexpr uint32_t kGlbBin = 0x004E4942;    // "BIN\0"
-
-// tinygltf reports several problems as separate lines; an Error is one line.
-std::string one_line(const std::string& text) {
-    std::string out;
-    size_t start = 0;
-    while (start <= text.size()) {
-        size_t end = text.find('\n', start);
-        if (end == std::string::npos) end = text.size();
-        std::string line = text.substr(start, end - start);
-        while (!line.empty() && (line.back() == '\r' || line.back() == ' ' || line.back() == '\t')) line.pop_back();
-        size_t lead = 0;
-        while (lead < line.size() && (line[lead] == ' ' || line[lead] == '\t')) ++lead;
-        line.erase(0, lead);
-        if (!line.empty()) {
-            if (!out.empty()) out += "; ";
-            out += line;
-        }
-        start = end + 1;
-    }
-    for (char& c : out)
-        if (static_cast<unsigned char>(c) < 0x20) c = ' ';
-    return out;
-}
 
 // A string from the file, fit to appear in a one-line message.
 std::string quoted(const std::string& text) {

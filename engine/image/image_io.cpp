@@ -24,10 +24,12 @@ void write_pixels(const std::string& path, const std::string& file, int width, i
     auto out = OIIO::ImageOutput::create(path);
     if (!out) fail(path + ": cannot write images of this type (" + OIIO::geterror() + ")");
     OIIO::ImageSpec spec(width, height, 3, type);
-    if (type == OIIO::TypeDesc::FLOAT) spec.attribute("compression", "zip");
-    // OpenEXR files otherwise carry the time of writing (capDate): the same frame must give the
-    // same bytes, so the date is a fixed one.
-    spec.attribute("DateTime", "1970:01:01 00:00:00");
+    if (type == OIIO::TypeDesc::FLOAT) {
+        spec.attribute("compression", "zip");
+        // OpenEXR files otherwise carry the time of writing (capDate): the same frame must give
+        // the same bytes, so the date is a fixed one. (The 8-bit PNG carries no date.)
+        spec.attribute("DateTime", "1970:01:01 00:00:00");
+    }
     if (!out->open(file, spec) || !out->write_image(type, pixels) || !out->close())
         fail(path + ": cannot write image (" + out->geterror() + ")");
 }

@@ -342,14 +342,7 @@ void Renderer::Impl::vertex_stage() {
         out.needs_position = material.wet;
         bool posed = !mesh.posed_positions.empty();
         glm::mat4 world = posed ? glm::mat4(1.0f) : inst.world;
-        // Inverse transpose in double, rescaled to a largest element of 1: shading normalizes
-        // normals, and a float inverse of an instance scaled by 1e-20 (determinant 1e-60) would
-        // overflow.
-        glm::dmat3 inverse_transpose = glm::inverseTranspose(glm::dmat3(glm::mat3(world)));
-        double largest = 0.0;
-        for (int c = 0; c < 3; ++c)
-            for (int r = 0; r < 3; ++r) largest = std::max(largest, std::fabs(inverse_transpose[c][r]));
-        glm::mat3 normal_matrix = glm::mat3(largest > 0.0 ? inverse_transpose / largest : inverse_transpose);
+        const glm::mat3 world_normal_matrix = glm::mat3(normal_matrix(world));
         const std::vector<glm::vec3>& pos = posed ? mesh.posed_positions : mesh.positions;
         const std::vector<glm::vec3>& nrm = posed ? mesh.posed_normals : mesh.normals;
         tbb::parallel_for(tbb::blocked_range<size_t>(0, n, 4096), [&](const tbb::blocked_range<size_t>& r) {
@@ -358,7 +351,7 @@ void Renderer::Impl::vertex_stage() {
                 glm::vec4 c = view_proj * wp;
                 out.clip[k] = c;
                 GatherVertex& gv = out.gather[k];
-                const glm::vec3 wn = normal_matrix * nrm[k];
+                const glm::vec3 wn = world_normal_matrix * nrm[k];
                 gv.u = mesh.uvs[k].x, gv.v = mesh.uvs[k].y;
                 for (int e = 0; e < 3; ++e) gv.p[e] = mesh.positions[k][e], gv.n[e] = wn[e], gv.wp[e] = wp[e];
                 // Object-space p, as the per-pixel term reads it (spec "Inputs").

@@ -4,6 +4,8 @@
 
 #include "engine/raytrace/embree_device.h"
 #include "engine/core/error.h"
+#include "engine/core/json_fields.h"
+#include "engine/core/text.h"
 #include "engine/image/image_io.h"
 #include "engine/pipeline/pipeline.h"
 #include "engine/core/staged_file.h"
@@ -348,16 +350,12 @@ void ProbeBaker::Impl::build() {
             g->world_position = mesh.posed_positions;
             g->world_normal = mesh.posed_normals.size() == mesh.posed_positions.size() ? mesh.posed_normals : mesh.normals;
         } else {
-            const glm::dmat3 it = glm::inverseTranspose(glm::dmat3(glm::mat3(instance.world)));
-            double largest = 0.0;
-            for (int c = 0; c < 3; ++c)
-                for (int r = 0; r < 3; ++r) largest = std::max(largest, std::fabs(it[c][r]));
-            const glm::mat3 normal_matrix(largest > 0.0 ? it / largest : it);
+            const glm::mat3 world_normal_matrix(normal_matrix(instance.world));
             g->world_position.resize(mesh.positions.size());
             g->world_normal.resize(mesh.positions.size());
             for (size_t k = 0; k < mesh.positions.size(); ++k) {
                 g->world_position[k] = glm::vec3(instance.world * glm::vec4(mesh.positions[k], 1.0f));
-                g->world_normal[k] = normal_matrix * (k < mesh.normals.size() ? mesh.normals[k] : glm::vec3(0.0f));
+                g->world_normal[k] = world_normal_matrix * (k < mesh.normals.size() ? mesh.normals[k] : glm::vec3(0.0f));
             }
         }
         // Triangles with a non-finite vertex are dropped, as the rasterizer drops them.
@@ -596,12 +594,6 @@ std::string level_file(int level, int face) {
     return "level" + std::to_string(level) + "_" + kFaceNames[face] + ".exr";
 }
 
-std::string one_line(std::string text) {
-    for (char& c : text)
-        if (c == '\n' || c == '\r') c = ' ';
-    return text;
-}
-
 json vec3_json(glm::vec3 v) { return json::array({v.x, v.y, v.z}); }
 
 void save_one(const fs::path& dir, const BakedProbe& probe) {
@@ -662,34 +654,10 @@ json read_json(const fs::path& file) {
     }
 }
 
-const json& field(const fs::path& file, const json& doc, const char* key) {
-    if (!doc.is_object()) bad(file, "expected a JSON object");
-    auto it = doc.find(key);
-    if (it == doc.end()) bad(file, std::string("missing \"") + key + "\"");
-    return *it;
-}
-
-float finite_number(const fs::path& file, const json& v, const std::string& what) {
-    if (!v.is_number()) bad(file, what + " is not a number");
-    const double x = v.get<double>();
-    if (!std::isfinite(x) || std::fabs(x) > double(std::numeric_limits<float>::max())) bad(file, what + " is not finite");
-    return float(x);
-}
-
 glm::vec3 vec3_field(const fs::path& file, const json& doc, const char* key) {
-    const json& v = field(file, doc, key);
+    const json& v = require_field(doc, file.string(), key);
     if (!v.is_array() || v.size() != 3) bad(file, std::string("\"") + key + "\" must be 3 numbers");
-    return {finite_number(file, v[0], key), finite_number(file, v[1], key), finite_number(file, v[2], key)};
-}
-
-int int_field(const fs::path& file, const json& doc, const char* key, int lo, int hi) {
-    const json& v = field(file, doc, key);
-    if (!v.is_number_integer()) bad(file, std::string("\"") + key + "\" is not an integer");
-    const long long x = v.get<long long>();
-    if (x < lo || x > hi)
-        bad(file, std::string("\"") + key + "\" = " + std::to_string(x) + " is outside " + std::to_string(lo) + ".." +
-                      std::to_string(hi));
-    return int(x);
+    return {finite_float(v[0], file.string(), key), finite_float(v[1], file.string(), key), finite_float(v[2], file.string(), key)};
 }
 
 std::vector<float> read_face(const fs::path& file, int size) {
@@ -721,11 +689,11 @@ std::vector<float> read_face(const fs::path& file, int size) {
 BakedProbe load_one(const fs::path& dir) {
     const fs::path file = dir / "probe.json";
     const json doc = read_json(file);
-    const json& format = field(file, doc, "format");
+    const json& format = require_field(doc, file.string(), "format");
     if (!format.is_string() || format.get<std::string>() != "wetcloth-probe") bad(file, "\"format\" is not \"wetcloth-probe\"");
-    int_field(file, doc, "version", kFormatVersion, kFormatVersion);
+    int_field(doc, file.string(), "version", kFormatVersion, kFormatVersion);
     BakedProbe probe;
-    const json& name = field(file, doc, "name");
+    const json& name = require_field(doc, file.string(), "name");
     if (!name.is_string()) bad(file, "\"name\" is not a string");
     probe.spec.name = name.get<std::string>();
     probe.spec.box.position = vec3_field(file, doc, "position");
@@ -733,25 +701,25 @@ BakedProbe load_one(const fs::path& dir) {
     probe.spec.box.box_max = vec3_field(file, doc, "box_max");
     const glm::vec3 lo = probe.spec.box.box_min, hi = probe.spec.box.box_max;
     if (lo.x > hi.x || lo.y > hi.y || lo.z > hi.z) bad(file, "\"box_min\" exceeds \"box_max\"");
-    const json& parallax = field(file, doc, "parallax");
+    const json& parallax = require_field(doc, file.string(), "parallax");
     if (!parallax.is_boolean()) bad(file, "\"parallax\" is not true or false");
     probe.spec.box.parallax = parallax.get<bool>();
-    const int size = int_field(file, doc, "size", 1, 2048);
+    const int size = int_field(doc, file.string(), "size", 1, 2048);
     int max_levels = 1;
     while ((size >> max_levels) >= 1) ++max_levels;
-    const int levels = int_field(file, doc, "levels", 1, max_levels);
+    const int levels = int_field(doc, file.string(), "levels", 1, max_levels);
     std::error_code ec;
     if (fs::exists(dir / level_file(levels, 0), ec))
         bad(file, "level count inconsistent: \"levels\" = " + std::to_string(levels) + " but " +
                       level_file(levels, 0) + " exists");
-    const json& sh = field(file, doc, "sh9");
+    const json& sh = require_field(doc, file.string(), "sh9");
     if (!sh.is_array() || sh.size() != 9) bad(file, "\"sh9\" must be 9 RGB triples");
     for (size_t k = 0; k < 9; ++k) {
         if (!sh[k].is_array() || sh[k].size() != 3) bad(file, "\"sh9\" must be 9 RGB triples");
-        for (int c = 0; c < 3; ++c) probe.irradiance.c[k][c] = finite_number(file, sh[k][size_t(c)], "sh9");
+        for (int c = 0; c < 3; ++c) probe.irradiance.c[k][c] = finite_float(sh[k][size_t(c)], file.string(), "sh9");
     }
     if (doc.contains("bake_ms")) {
-        const float ms = finite_number(file, doc["bake_ms"], "bake_ms");
+        const float ms = finite_float(doc["bake_ms"], file.string(), "bake_ms");
         if (ms < 0.0f) bad(file, "\"bake_ms\" is negative");
     }
     probe.bake_ms = 0.0;  // a loaded probe cost no baking
@@ -799,14 +767,14 @@ std::vector<BakedProbe> load_probes(const std::string& dir) {
         fail(list_file.string() + ": no such file (not a probe folder: run wetcloth bake-probe --out " + dir + ")");
     }
     const json doc = read_json(list_file);
-    const json& format = field(list_file, doc, "format");
+    const json& format = require_field(doc, list_file.string(), "format");
     if (!format.is_string() || format.get<std::string>() != "wetcloth-probes")
         bad(list_file, "\"format\" is not \"wetcloth-probes\"");
-    int_field(list_file, doc, "version", kFormatVersion, kFormatVersion);
-    const json& list = field(list_file, doc, "probes");
+    int_field(doc, list_file.string(), "version", kFormatVersion, kFormatVersion);
+    const json& list = require_field(doc, list_file.string(), "probes");
     if (!list.is_array()) bad(list_file, "\"probes\" is not an array");
     for (const json& entry : list) {
-        const json& folder = field(list_file, entry, "folder");
+        const json& folder = require_field(entry, list_file.string(), "folder");
         if (!folder.is_string()) bad(list_file, "a probe's \"folder\" is not a string");
         const std::string sub = folder.get<std::string>();
         // Only plain names below the folder itself.

@@ -1,6 +1,7 @@
 #include "engine/profile/profile.h"
 
 #include "engine/core/error.h"
+#include "engine/core/json_fields.h"
 #include "engine/image/image_io.h"
 #include "engine/core/named_values.h"
 #include "engine/raster/raster.h"
@@ -31,46 +32,6 @@ using ojson = nlohmann::ordered_json;
 
 // --- Devices ---------------------------------------------------------------------------------
 
-namespace {
-
-std::string number_text(const nlohmann::json& v) {
-    std::string s = v.dump();
-    return s.size() > 40 ? s.substr(0, 40) + "..." : s;
-}
-
-[[noreturn]] void field_fail(const std::string& file, const std::string& field, const std::string& problem) {
-    fail(file + ": field '" + field + "': " + problem);
-}
-
-const nlohmann::json& require_field(const nlohmann::json& j, const std::string& file, const char* field) {
-    auto it = j.find(field);
-    if (it == j.end()) field_fail(file, field, "missing");
-    return *it;
-}
-
-int int_field(const nlohmann::json& j, const std::string& file, const char* field, int lo, int hi) {
-    const nlohmann::json& v = require_field(j, file, field);
-    std::string range = "an integer " + std::to_string(lo) + ".." + std::to_string(hi);
-    if (!v.is_number()) field_fail(file, field, "expected " + range + ", got " + number_text(v));
-    double d = v.get<double>();
-    if (!std::isfinite(d) || d != std::floor(d) || d < lo || d > hi)
-        field_fail(file, field, "expected " + range + ", got " + number_text(v));
-    return int(d);
-}
-
-double real_field(const nlohmann::json& j, const std::string& file, const char* field, double hi) {
-    const nlohmann::json& v = require_field(j, file, field);
-    std::ostringstream range;
-    range << "a finite number > 0 and <= " << hi;
-    if (!v.is_number()) field_fail(file, field, "expected " + range.str() + ", got " + number_text(v));
-    double d = v.get<double>();
-    if (!std::isfinite(d) || !(d > 0.0) || d > hi)
-        field_fail(file, field, "expected " + range.str() + ", got " + number_text(v));
-    return d;
-}
-
-}  // namespace
-
 DeviceProfile parse_device_profile(const std::string& text, const std::string& file) {
     nlohmann::json j;
     try {
@@ -94,15 +55,15 @@ DeviceProfile parse_device_profile(const std::string& text, const std::string& f
     if (!name.is_string() || name.get<std::string>().empty()) field_fail(file, "name", "expected a non-empty string");
     d.name = name.get<std::string>();
     d.cores = int_field(j, file, "cores", 1, 1024);
-    d.clock_ghz = real_field(j, file, "clock_ghz", 10.0);
+    d.clock_ghz = positive_real_field(j, file, "clock_ghz", 10.0);
     d.simd_bits = int_field(j, file, "simd_bits", 32, 2048);
     d.width = int_field(j, file, "width", 0, kMaxImageSide);
     d.height = int_field(j, file, "height", 0, kMaxImageSide);
     if ((d.width == 0) != (d.height == 0))
         field_fail(file, d.width == 0 ? "width" : "height",
                    "0 only together with the other side (0 x 0: the size the profile is asked for)");
-    d.fps = real_field(j, file, "fps", 1000.0);
-    d.core_factor = real_field(j, file, "core_factor", 1000.0);
+    d.fps = positive_real_field(j, file, "fps", 1000.0);
+    d.core_factor = positive_real_field(j, file, "core_factor", 1000.0);
     for (const char* f : {"source", "notes"}) {
         auto it = j.find(f);
         if (it == j.end()) continue;

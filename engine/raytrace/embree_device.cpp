@@ -1,6 +1,7 @@
 #include "engine/raytrace/embree_device.h"
 
 #include "engine/core/error.h"
+#include "engine/core/text.h"
 
 namespace wc {
 
@@ -17,16 +18,6 @@ const char* embree_error_name(RTCError code) {
     return "error";
 }
 
-namespace {
-
-std::string one_line(std::string text) {
-    for (char& c : text)
-        if (c == '\n' || c == '\r') c = ' ';
-    while (!text.empty() && text.back() == ' ') text.pop_back();
-    return text;
-}
-
-}  // namespace
 
 EmbreeDevice::EmbreeDevice() {
     device_ = rtcNewDevice(nullptr);

@@ -162,14 +162,14 @@ ReferenceStats render_reference(const Scene& scene, const ReferenceSettings& set
         g.material = &scene.materials[mesh.material];
         const bool posed = !mesh.posed_positions.empty();
         const glm::dmat4 world = posed ? glm::dmat4(1.0) : glm::dmat4(inst.world);
-        const glm::dmat3 normal_matrix = glm::inverseTranspose(glm::dmat3(world));
+        const glm::dmat3 world_normal_matrix = normal_matrix(glm::mat4(world));
         const std::vector<glm::vec3>& pos = posed ? mesh.posed_positions : mesh.positions;
         const std::vector<glm::vec3>& nrm = posed ? mesh.posed_normals : mesh.normals;
         g.world_position.resize(pos.size());
         g.world_normal.resize(pos.size());
         for (size_t k = 0; k < pos.size(); ++k) {
             g.world_position[k] = glm::dvec3(world * glm::dvec4(glm::dvec3(pos[k]), 1.0));
-            g.world_normal[k] = normal_matrix * glm::dvec3(nrm[k]);
+            g.world_normal[k] = world_normal_matrix * glm::dvec3(nrm[k]);
         }
         auto vertex_ok = [&](uint32_t k) {
             const glm::dvec3 wp = g.world_position[k];

@@ -2,12 +2,21 @@
 
 #include <glm/geometric.hpp>
 #include <glm/gtc/matrix_transform.hpp>
+#include <glm/gtc/matrix_inverse.hpp>
 #include <glm/mat4x4.hpp>
 
 #include <algorithm>
 #include <cmath>
 
 namespace wc {
+
+glm::dmat3 normal_matrix(const glm::mat4& world) {
+    const glm::dmat3 inverse_transpose = glm::inverseTranspose(glm::dmat3(glm::mat3(world)));
+    double largest = 0.0;
+    for (int c = 0; c < 3; ++c)
+        for (int r = 0; r < 3; ++r) largest = std::max(largest, std::fabs(inverse_transpose[c][r]));
+    return largest > 0.0 ? inverse_transpose / largest : inverse_transpose;
+}
 
 namespace {
 

@@ -5,6 +5,7 @@
 #include "engine/scene/texture.h"
 #include "wetcloth/material/wet_params.h"
 
+#include <glm/mat3x3.hpp>
 #include <glm/mat4x4.hpp>
 #include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
@@ -48,6 +49,11 @@ struct Instance {
     glm::mat4 world{1.0f};  // object -> world; identity (and unused) for posed meshes
     std::string node_name;
 };
+
+// Takes an instance's object-space normals to world space: the inverse transpose of world's
+// upper 3x3, in double, rescaled to a largest element of 1. Normals are normalized after it,
+// and the float inverse of an instance scaled by 1e-20 (determinant 1e-60) would overflow.
+glm::dmat3 normal_matrix(const glm::mat4& world);
 
 struct Camera {
     bool present = false;      // false: frame the scene bounds (frame_scene_bounds)
