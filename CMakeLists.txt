@@ -24,12 +24,8 @@ include(cmake/Dependencies.cmake)
 include(cmake/Warnings.cmake)
 
 # The material headers are included by their installed path, wetcloth/material/NAME.h; in the
-# tree that path is a link to material/, made here.
-set(WETCLOTH_INCLUDE_ROOT ${PROJECT_BINARY_DIR}/include)
-file(MAKE_DIRECTORY ${WETCLOTH_INCLUDE_ROOT}/wetcloth)
-if(NOT EXISTS ${WETCLOTH_INCLUDE_ROOT}/wetcloth/material)
-  file(CREATE_LINK ${PROJECT_SOURCE_DIR}/material ${WETCLOTH_INCLUDE_ROOT}/wetcloth/material SYMBOLIC)
-endif()
+# tree, include/wetcloth/material is a link to material/.
+set(WETCLOTH_INCLUDE_ROOT ${PROJECT_SOURCE_DIR}/include)
 
 add_subdirectory(material)
 add_subdirectory(engine)

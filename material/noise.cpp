@@ -152,7 +152,7 @@ float n01(float noise_value) { return std::clamp(0.5f + 0.5f * noise_value, 0.0f
 
 double n01_double(double noise_value) { return std::clamp(0.5 + 0.5 * noise_value, 0.0, 1.0); }
 
-void noise3_batch(const float* x, const float* y, const float* z, float* out, size_t n) {
+void noise3_batch_reference(const float* x, const float* y, const float* z, float* out, size_t n) {
     for (size_t k = 0; k < n; ++k) out[k] = noise3(x[k], y[k], z[k]);
 }
 

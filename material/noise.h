@@ -31,6 +31,6 @@ float n01(float noise_value);
 double n01_double(double noise_value);
 
 // Batch reference over structure-of-arrays input: out[k] = noise3(x[k], y[k], z[k]).
-void noise3_batch(const float* x, const float* y, const float* z, float* out, size_t n);
+void noise3_batch_reference(const float* x, const float* y, const float* z, float* out, size_t n);
 
 }  // namespace wc

@@ -967,31 +967,31 @@ enum : int { kMaskD = 0, kMoving = 1, kStatic = 2, kThreshold = 3, kMaskM = 4 };
 const WetFrame kNoFrame{};
 }  // namespace
 
-void mask_D_batch(const WetParams& params, const float* u, const float* v, float* out, size_t n) {
+void mask_D_batch_simd(const WetParams& params, const float* u, const float* v, float* out, size_t n) {
     HWY_DYNAMIC_DISPATCH(MaskBatch)(kMaskD, params, kNoFrame, u, v, nullptr, nullptr, nullptr, out, n);
 }
 
-void moving_term_batch(const WetParams& params, const WetFrame& frame, const float* px,
+void moving_term_batch_simd(const WetParams& params, const WetFrame& frame, const float* px,
                        const float* py, const float* pz, float* out, size_t n) {
     HWY_DYNAMIC_DISPATCH(MaskBatch)(kMoving, params, frame, nullptr, nullptr, px, py, pz, out, n);
 }
 
-void static_term_batch(const WetParams& params, const float* px, const float* py, const float* pz,
+void static_term_batch_simd(const WetParams& params, const float* px, const float* py, const float* pz,
                        float* out, size_t n) {
     HWY_DYNAMIC_DISPATCH(MaskBatch)(kStatic, params, kNoFrame, nullptr, nullptr, px, py, pz, out, n);
 }
 
-void mask_threshold_batch(const WetParams& params, const WetFrame& frame, const float* px,
+void mask_threshold_batch_simd(const WetParams& params, const WetFrame& frame, const float* px,
                           const float* py, const float* pz, float* out, size_t n) {
     HWY_DYNAMIC_DISPATCH(MaskBatch)(kThreshold, params, frame, nullptr, nullptr, px, py, pz, out, n);
 }
 
-void mask_M_batch(const WetParams& params, const WetFrame& frame, const float* u, const float* v,
+void mask_M_batch_simd(const WetParams& params, const WetFrame& frame, const float* u, const float* v,
                   const float* px, const float* py, const float* pz, float* out, size_t n) {
     HWY_DYNAMIC_DISPATCH(MaskBatch)(kMaskM, params, frame, u, v, px, py, pz, out, n);
 }
 
-void mask_M_filtered_batch(const WetParams& params, const WetFrame& frame, const float* u,
+void mask_M_filtered_batch_simd(const WetParams& params, const WetFrame& frame, const float* u,
                            const float* v, const float* dudx, const float* dvdx, const float* dudy,
                            const float* dvdy, const float* px, const float* py, const float* pz,
                            float* out, size_t n) {

@@ -3,7 +3,7 @@
 // split-sum environment BRDF and the scalar reference of the probe pass.
 //
 // The per-point path (cube_face_st, sample_cube_level, sample_cube_lod, sh9_irradiance,
-// env_brdf_split_sum, env_brdf_analytic, box_corrected_direction, probe_lighting_batch) writes
+// env_brdf_split_sum, env_brdf_analytic, box_corrected_direction, probe_lighting_batch_reference) writes
 // every float operation out in a fixed order, with clamps as explicit selects (x > y ? x : y,
 // never std::fmax), so probe_simd.cpp can reproduce its bits under -ffp-contract=off. The
 // baking helpers (solid angles, SH projection, prefilter, the LUT) accumulate in double.
@@ -510,7 +510,7 @@ glm::vec3 box_corrected_direction(const ProbeBox& box, glm::vec3 p, glm::vec3 r)
 // world position; lod = lod_for_roughness(R); then
 //   r, g, b += k_d C E(n) / pi + k_s L_pre(r', lod) (F0 scale + bias),  F0 = 0.08 S.
 // A missing chain or SH adds nothing for its term; SplitSum without a table uses env_brdf_lut().
-void probe_lighting_batch(const ProbeView& probe, const ProbeInputs& in, float* r, float* g, float* b) {
+void probe_lighting_batch_reference(const ProbeView& probe, const ProbeInputs& in, float* r, float* g, float* b) {
     const CubeMap* chain = probe.specular;
     const int levels = chain ? int(chain->levels.size()) : 0;
     const EnvBrdfLut* lut = probe.env_brdf == EnvBrdfMode::SplitSum ? (probe.lut ? probe.lut : &env_brdf_lut()) : nullptr;

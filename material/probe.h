@@ -127,6 +127,6 @@ struct ProbeInputs {
 // Spec "probe": adds, per point, k_d C E(n) / pi (diffuse from SH9) and
 // k_s L_pre(box_corrected(reflect(-v, n)), lod(R)) (F0 scale + bias) (split sum, F0 = 0.08 S)
 // to r, g, b. Scalar reference.
-void probe_lighting_batch(const ProbeView& probe, const ProbeInputs& in, float* r, float* g, float* b);
+void probe_lighting_batch_reference(const ProbeView& probe, const ProbeInputs& in, float* r, float* g, float* b);
 
 }  // namespace wc

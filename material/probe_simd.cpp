@@ -51,7 +51,7 @@ using probe_simd_detail::Chain;
 
 // One lane: the scalar reference is the kernel.
 void ProbeBatch(const ProbeView& probe, const Chain& chain, const ProbeInputs& in, float* r, float* g, float* b) {
-    probe_lighting_batch(probe, in, r, g, b);
+    probe_lighting_batch_reference(probe, in, r, g, b);
 }
 
 #else
@@ -255,7 +255,7 @@ struct Streams {
     const float* acc[3];
 };
 
-// One vector of points at offset k: probe.cpp's probe_lighting_batch loop body.
+// One vector of points at offset k: probe.cpp's probe_lighting_batch_reference loop body.
 HWY_INLINE V3 ProbeVector(DF df, const Job& job, const Streams& s, size_t k) {
     const auto load = [&](int i) { return hn::LoadU(df, s.in[i] + k); };
     MF has_n, has_v;
@@ -383,7 +383,7 @@ void probe_lighting_batch_simd(const ProbeView& probe, const ProbeInputs& in, fl
     const CubeMap* map = probe.specular;
     // A chain longer than kMaxChainLevels (a 2^31 base) is not a probe; the reference handles it.
     if (map && map->levels.size() > size_t(probe_simd_detail::kMaxChainLevels)) {
-        probe_lighting_batch(probe, in, r, g, b);
+        probe_lighting_batch_reference(probe, in, r, g, b);
         return;
     }
     if (map) {

@@ -1,8 +1,8 @@
 // SIMD version of the probe pass of probe.h (spec "Lighting for the full mode (probe)"), same
 // interface, chosen at run time like the shading kernels (shade_simd.h; ScopedSimdTarget
-// forces a target). The scalar probe_lighting_batch stays the readable spec.
+// forces a target). The scalar probe_lighting_batch_reference stays the readable spec.
 //
-// Contract: bit-exact to probe_lighting_batch on every target, for every input (degenerate and
+// Contract: bit-exact to probe_lighting_batch_reference on every target, for every input (degenerate and
 // non-finite normals, view vectors, positions and roughness included): the lanes do the
 // reference's float operations in its order and grouping (-ffp-contract=off), with its clamps
 // as the same selects. Compare with ==. The arithmetic (normalization, reflection, box

@@ -45,7 +45,7 @@ inline void write_surface(const ShadeOutputs& out, size_t k, glm::vec3 color, fl
 
 // Spec 2.1-2.3, analytic lighting: D(uv), w_P(t), M, then C, R, S and
 // L_o = sum f(l, v) E max(n.l, 0) + L_a C.
-void shade_wet_batch(const WetParams& params, const WetFrame& frame,
+void shade_wet_batch_reference(const WetParams& params, const WetFrame& frame,
                      const AnalyticLighting& lighting, const ShadeInputs& in,
                      const ShadeOutputs& out) {
     const bool filter = in.quality.mask_filter && in.dudx && in.dvdx && in.dudy && in.dvdy;
@@ -77,7 +77,7 @@ void shade_wet_batch(const WetParams& params, const WetFrame& frame,
 }
 
 // Spec 2.3 with M = 0, analytic lighting: C = B, R and S from the dry material.
-void shade_dry_batch(const DryParams& params, const AnalyticLighting& lighting,
+void shade_dry_batch_reference(const DryParams& params, const AnalyticLighting& lighting,
                      const ShadeInputs& in, const ShadeOutputs& out) {
     for (size_t k = 0; k < in.count; ++k) {
         glm::vec3 n, v;

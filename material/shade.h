@@ -68,12 +68,12 @@ struct DryParams {
 
 // Wet cloth, analytic mode: D (2.1), w_P(t) (2.2), M, C, R, S and the BRDF (2.3):
 // L_o = sum_lights f(l, v) E max(n.l, 0) + L_a C. Honours in.quality (both options).
-void shade_wet_batch(const WetParams& params, const WetFrame& frame, const AnalyticLighting& lighting,
+void shade_wet_batch_reference(const WetParams& params, const WetFrame& frame, const AnalyticLighting& lighting,
                      const ShadeInputs& in, const ShadeOutputs& out);
 
 // Dry material, analytic mode: same lighting with C = B, R = roughness, S = specular.
 // Honours in.quality.fast_smith (mask_filter has nothing to filter here).
-void shade_dry_batch(const DryParams& params, const AnalyticLighting& lighting, const ShadeInputs& in,
+void shade_dry_batch_reference(const DryParams& params, const AnalyticLighting& lighting, const ShadeInputs& in,
                      const ShadeOutputs& out);
 
 }  // namespace wc

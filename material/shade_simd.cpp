@@ -48,9 +48,9 @@ using shade_simd_detail::ShadeJob;
 void ShadeBatch(const ShadeJob& job, const AnalyticLighting& lighting, const ShadeInputs& in,
                 const ShadeOutputs& out) {
     if (job.wet)
-        shade_wet_batch(*job.wet, *job.frame, lighting, in, out);
+        shade_wet_batch_reference(*job.wet, *job.frame, lighting, in, out);
     else
-        shade_dry_batch(*job.dry, lighting, in, out);
+        shade_dry_batch_reference(*job.dry, lighting, in, out);
 }
 
 #else
@@ -193,11 +193,11 @@ void ShadeBatch(const ShadeJob& job, const AnalyticLighting& lighting, const Sha
         if (job.wet && in.mask) {
             std::memcpy(M, in.mask + base, m * sizeof(float));
         } else if (job.wet && filter) {
-            mask_M_filtered_batch(*job.wet, *job.frame, in.u + base, in.v + base, in.dudx + base,
+            mask_M_filtered_batch_simd(*job.wet, *job.frame, in.u + base, in.v + base, in.dudx + base,
                                   in.dvdx + base, in.dudy + base, in.dvdy + base, in.px + base,
                                   in.py + base, in.pz + base, M, m);
         } else if (job.wet) {
-            mask_M_batch(*job.wet, *job.frame, in.u + base, in.v + base, in.px + base,
+            mask_M_batch_simd(*job.wet, *job.frame, in.u + base, in.v + base, in.px + base,
                          in.py + base, in.pz + base, M, m);
         } else {
             std::fill(M, M + m, 0.0f);

@@ -496,7 +496,7 @@ void Renderer::Impl::tile_stage(int tile, Frame& frame) {
         rc.block_covered = s.block_covered;
     }
     if (simd)
-        raster_triangles(bin, count, region, s.depth, s.ids, rc);
+        raster_triangles_simd(bin, count, region, s.depth, s.ids, rc);
     else
         for (uint32_t k = 0; k < count; ++k) raster_triangle_reference(*bin[k], k, region, s.depth, s.ids, rc);
     s.counters.tiles_touched += count > 0;
@@ -542,7 +542,7 @@ void Renderer::Impl::tile_stage(int tile, Frame& frame) {
         g.needs_uv = iv.needs_uv;
         g.needs_position = iv.needs_position;
         if (simd)
-            gather_triangle(g, k, region, s.ids, batch, gc);
+            gather_triangle_simd(g, k, region, s.ids, batch, gc);
         else
             gather_triangle_reference(g, k, region, s.ids, batch, gc);
     }
@@ -574,7 +574,7 @@ void Renderer::Impl::tile_stage(int tile, Frame& frame) {
     const float background[3] = {lighting.ambient_radiance.r, lighting.ambient_radiance.g,
                                  lighting.ambient_radiance.b};
     if (simd)
-        resolve_tile(region, s.ids, s.color_r, s.color_g, s.color_b, background, frame.rgb.data(), settings.width);
+        resolve_tile_simd(region, s.ids, s.color_r, s.color_g, s.color_b, background, frame.rgb.data(), settings.width);
     else
         resolve_tile_reference(region, s.ids, s.color_r, s.color_g, s.color_b, background, frame.rgb.data(),
                                settings.width);
@@ -674,12 +674,12 @@ void Renderer::Impl::flush_batch(TileScratch& s, const TileRegion& region, Frame
         if (settings.static_per_vertex) {
             // The static term from the vertices: D and the moving term per pixel, then w and M.
             if (simd)
-                mask_D_batch(params, b.u, b.v, ex.D, n);
+                mask_D_batch_simd(params, b.u, b.v, ex.D, n);
             else
                 for (uint32_t k = 0; k < n; ++k) ex.D[k] = mask_D(params, glm::vec2(b.u[k], b.v[k]));
             if (profile) split(s.mask_noise_ms);
             if (simd)
-                moving_term_batch(params, wf, b.px, b.py, b.pz, ex.w, n);
+                moving_term_batch_simd(params, wf, b.px, b.py, b.pz, ex.w, n);
             else
                 for (uint32_t k = 0; k < n; ++k) ex.w[k] = moving_term(params, wf, glm::vec3(b.px[k], b.py[k], b.pz[k]));
             for (uint32_t k = 0; k < n; ++k) {
@@ -714,10 +714,10 @@ void Renderer::Impl::flush_batch(TileScratch& s, const TileRegion& region, Frame
             }
             const auto mask_start = Clock::now();
             if (filter && simd)
-                mask_M_filtered_batch(params, wf, ex.qu, ex.qv, ex.qdudx, ex.qdvdx, ex.qdudy, ex.qdvdy, ex.qpx,
+                mask_M_filtered_batch_simd(params, wf, ex.qu, ex.qv, ex.qdudx, ex.qdvdx, ex.qdudy, ex.qdvdy, ex.qpx,
                                       ex.qpy, ex.qpz, ex.qM, quads);
             else if (simd)
-                mask_M_batch(params, wf, ex.qu, ex.qv, ex.qpx, ex.qpy, ex.qpz, ex.qM, quads);
+                mask_M_batch_simd(params, wf, ex.qu, ex.qv, ex.qpx, ex.qpy, ex.qpz, ex.qM, quads);
             else
                 for (uint32_t k = 0; k < quads; ++k) {
                     const glm::vec3 p(ex.qpx[k], ex.qpy[k], ex.qpz[k]);
@@ -739,7 +739,7 @@ void Renderer::Impl::flush_batch(TileScratch& s, const TileRegion& region, Frame
             // The filtered mask is one fused kernel (three D evaluations and the threshold):
             // charged to the mask noise stage.
             if (simd)
-                mask_M_filtered_batch(params, wf, b.u, b.v, b.dudx, b.dvdx, b.dudy, b.dvdy, b.px, b.py, b.pz, ex.M, n);
+                mask_M_filtered_batch_simd(params, wf, b.u, b.v, b.dudx, b.dvdx, b.dudy, b.dvdy, b.px, b.py, b.pz, ex.M, n);
             else
                 for (uint32_t k = 0; k < n; ++k) {
                     const glm::vec3 p(b.px[k], b.py[k], b.pz[k]);
@@ -752,9 +752,9 @@ void Renderer::Impl::flush_batch(TileScratch& s, const TileRegion& region, Frame
         } else if (profile) {
             // The mask's two noise stages timed apart, then the BRDF from the given M.
             if (simd) {
-                mask_D_batch(params, b.u, b.v, ex.D, n);
+                mask_D_batch_simd(params, b.u, b.v, ex.D, n);
                 split(s.mask_noise_ms);
-                mask_threshold_batch(params, wf, b.px, b.py, b.pz, ex.w, n);
+                mask_threshold_batch_simd(params, wf, b.px, b.py, b.pz, ex.w, n);
             } else {
                 for (uint32_t k = 0; k < n; ++k) ex.D[k] = mask_D(params, glm::vec2(b.u[k], b.v[k]));
                 split(s.mask_noise_ms);
@@ -770,7 +770,7 @@ void Renderer::Impl::flush_batch(TileScratch& s, const TileRegion& region, Frame
         if (simd)
             shade_wet_batch_simd(params, wf, light, in, out);
         else
-            shade_wet_batch(params, wf, light, in, out);
+            shade_wet_batch_reference(params, wf, light, in, out);
         s.counters.wet_material_pixels += n;
         if (settings.wet_shading_rate == 1) s.counters.noise_evaluations += uint64_t(n) * noise_per_point;
         for (uint32_t k = 0; k < n; ++k) s.counters.wet_pixels += sh.mask[k] > 0.0f;
@@ -779,7 +779,7 @@ void Renderer::Impl::flush_batch(TileScratch& s, const TileRegion& region, Frame
         if (simd)
             shade_dry_batch_simd(dry, light, in, out);
         else
-            shade_dry_batch(dry, light, in, out);
+            shade_dry_batch_reference(dry, light, in, out);
     }
     if (profile) split(s.brdf_ms);
     if (probe >= 0) {
@@ -801,7 +801,7 @@ void Renderer::Impl::flush_batch(TileScratch& s, const TileRegion& region, Frame
         if (simd)
             probe_lighting_batch_simd(probes[probe], pin, sh.r, sh.g, sh.b);
         else
-            probe_lighting_batch(probes[probe], pin, sh.r, sh.g, sh.b);
+            probe_lighting_batch_reference(probes[probe], pin, sh.r, sh.g, sh.b);
         s.counters.probe_pixels += n;
         // Trilinear cube sample (8 texels) plus the split-sum table's bilinear lookup (4).
         s.counters.texel_fetches += uint64_t(n) * (probes[probe].env_brdf == EnvBrdfMode::SplitSum ? 12 : 8);

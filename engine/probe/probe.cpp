@@ -485,10 +485,10 @@ glm::vec3 ProbeBaker::Impl::shade(const Geometry& g, unsigned prim, float bu, fl
     out.r = r, out.g = gch, out.b = b;
     if (material.wet) {
         const size_t m = size_t(mesh.material);
-        shade_wet_batch(material.wet_params, frames[m], lit, in, out);
+        shade_wet_batch_reference(material.wet_params, frames[m], lit, in, out);
     } else {
         const DryParams dry{material.roughness, material.specular, 1.0f, 1.0f};
-        shade_dry_batch(dry, lit, in, out);
+        shade_dry_batch_reference(dry, lit, in, out);
     }
     return {r[0], gch[0], b[0]};
 }

@@ -77,7 +77,7 @@ struct BakedProbe {
     SH9 irradiance;
     double bake_ms = 0.0;  // ray casting + filtering (0 for a loaded probe)
     size_t bytes() const { return specular.bytes() + sizeof(SH9); }
-    ProbeView view(EnvBrdfMode mode) const;  // for probe_lighting_batch
+    ProbeView view(EnvBrdfMode mode) const;  // for probe_lighting_batch_reference
 };
 
 // Ray casts probes of one scene. The Embree device and scene are built once, with an error

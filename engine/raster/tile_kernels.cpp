@@ -370,17 +370,17 @@ HWY_EXPORT(RasterTriangles);
 HWY_EXPORT(GatherTriangle);
 HWY_EXPORT(ResolveTile);
 
-void resolve_tile(const TileRegion& tile, const uint32_t* ids, const float* r, const float* g, const float* b,
+void resolve_tile_simd(const TileRegion& tile, const uint32_t* ids, const float* r, const float* g, const float* b,
                   const float background[3], float* frame_rgb, int frame_width) {
     HWY_DYNAMIC_DISPATCH(ResolveTile)(tile, ids, r, g, b, background, frame_rgb, frame_width);
 }
 
-void raster_triangles(const SetupTriangle* const* tris, uint32_t count, const TileRegion& tile, float* depth,
+void raster_triangles_simd(const SetupTriangle* const* tris, uint32_t count, const TileRegion& tile, float* depth,
                       uint32_t* ids, RasterCounts& counts) {
     HWY_DYNAMIC_DISPATCH(RasterTriangles)(tris, count, tile, depth, ids, counts);
 }
 
-void gather_triangle(const GatherTriangle& g, uint32_t id, const TileRegion& tile, const uint32_t* ids,
+void gather_triangle_simd(const GatherTriangle& g, uint32_t id, const TileRegion& tile, const uint32_t* ids,
                      GatherBatch& batch, GatherCounts& counts) {
     HWY_DYNAMIC_DISPATCH(GatherTriangle)(g, id, tile, ids, batch, counts);
 }

@@ -40,7 +40,7 @@ void raster_triangle_reference(const SetupTriangle& tri, uint32_t id, const Tile
 // The SIMD version over a tile's bin list: tris[k] for k in [0, count), in order, with id k.
 // One call per tile rather than per triangle keeps the kernel's constants in registers and lets
 // it fetch the next triangles ahead (a bin's triangles lie in their chunks' arrays, not in order).
-void raster_triangles(const SetupTriangle* const* tris, uint32_t count, const TileRegion& tile, float* depth,
+void raster_triangles_simd(const SetupTriangle* const* tris, uint32_t count, const TileRegion& tile, float* depth,
                       uint32_t* ids, RasterCounts& counts);
 
 // What the gather interpolates of one vertex, packed in one 48-byte record of the frame's
@@ -97,14 +97,14 @@ struct GatherCounts {
 // the same planes at x + 1 and y + 1, when asked). The caller guarantees room for the bounds' pixels.
 void gather_triangle_reference(const GatherTriangle& tri, uint32_t id, const TileRegion& tile, const uint32_t* ids,
                                GatherBatch& batch, GatherCounts& counts);
-void gather_triangle(const GatherTriangle& tri, uint32_t id, const TileRegion& tile, const uint32_t* ids,
+void gather_triangle_simd(const GatherTriangle& tri, uint32_t id, const TileRegion& tile, const uint32_t* ids,
                      GatherBatch& batch, GatherCounts& counts);
 
 // Writes the tile's colours (block-major planes, as ids) into the rows of a linear RGB
 // framebuffer `frame_width` pixels wide, and `background` where ids holds kNoTriangle.
 void resolve_tile_reference(const TileRegion& tile, const uint32_t* ids, const float* r, const float* g,
                             const float* b, const float background[3], float* frame_rgb, int frame_width);
-void resolve_tile(const TileRegion& tile, const uint32_t* ids, const float* r, const float* g, const float* b,
+void resolve_tile_simd(const TileRegion& tile, const uint32_t* ids, const float* r, const float* g, const float* b,
                   const float background[3], float* frame_rgb, int frame_width);
 
 // Number of pixels of the triangle's bounds inside the tile (an upper bound of what it appends).

@@ -3,7 +3,7 @@
 # (aborting on the first report) and libFuzzer's coverage instrumentation.
 #   wetcloth_fuzz_scene  bytes -> a .gltf/.glb in a private folder -> load_gltf -> 16x16 frame
 #   wetcloth_fuzz_eval   bytes -> `wetcloth eval` input (apps/commands.cpp run_eval), both precisions
-#   wetcloth_fuzz_shade  bytes -> wet parameters, points and lights -> shade_wet_batch / dry batch
+#   wetcloth_fuzz_shade  bytes -> wet parameters, points and lights -> shade_wet_batch_reference / dry batch
 if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
   message(FATAL_ERROR "wetcloth: WETCLOTH_FUZZ needs clang (libFuzzer), e.g.\n"
                       "  CC=clang-14 CXX=clang++-14 cmake -S . -B build/fuzz -DWETCLOTH_FUZZ=ON\n"

@@ -115,9 +115,9 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
             if (!(mask[k] >= 0.0f && mask[k] <= 1.0f)) finding(std::string(kernel) + ": M = " + std::to_string(mask[k]));
         }
     };
-    wc::shade_wet_batch(p, wc::make_wet_frame(p, t), lighting, in, out);
-    check("shade_wet_batch");
-    wc::shade_dry_batch(wc::DryParams{p.roughness_dry, p.specular_dry, p.k_d, p.k_s}, lighting, in, out);
-    check("shade_dry_batch");
+    wc::shade_wet_batch_reference(p, wc::make_wet_frame(p, t), lighting, in, out);
+    check("shade_wet_batch_reference");
+    wc::shade_dry_batch_reference(wc::DryParams{p.roughness_dry, p.specular_dry, p.k_d, p.k_s}, lighting, in, out);
+    check("shade_dry_batch_reference");
     return 0;
 }

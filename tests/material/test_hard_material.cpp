@@ -172,7 +172,7 @@ void require_bounded_shading(const wc::WetParams& params, double t, const std::s
     const wc::AnalyticLighting lighting = hard_lighting();
     HardBatch batch = hard_batch(lighting.to_light[2]);
     const wc::WetFrame frame = wc::make_wet_frame(params, t);
-    wc::shade_wet_batch(params, frame, lighting, batch.inputs(), batch.outputs());
+    wc::shade_wet_batch_reference(params, frame, lighting, batch.inputs(), batch.outputs());
     const double bound = radiance_bound(params, lighting);
     for (size_t k = 0; k < batch.size(); ++k) {
         const glm::vec3 lo(batch.r[k], batch.g[k], batch.b[k]);
@@ -183,7 +183,7 @@ void require_bounded_shading(const wc::WetParams& params, double t, const std::s
         }
     }
     wc::DryParams dry{params.roughness_dry, params.specular_dry, params.k_d, params.k_s};
-    wc::shade_dry_batch(dry, lighting, batch.inputs(), batch.outputs());
+    wc::shade_dry_batch_reference(dry, lighting, batch.inputs(), batch.outputs());
     for (size_t k = 0; k < batch.size(); ++k) {
         const glm::vec3 lo(batch.r[k], batch.g[k], batch.b[k]);
         if (!(finite3(lo) && lo.x >= 0 && lo.x <= bound && batch.mask[k] == 0.0f))
@@ -318,7 +318,7 @@ TEST_CASE("hard: the shading fallbacks for degenerate normals and views at their
     const auto shade_one = [&](glm::vec3 n, glm::vec3 v) {
         HardBatch batch;
         batch.push({0.3f, 0.7f}, {0.1f, 0.2f, 0.3f}, n, v, {0.5f, 0.4f, 0.3f});
-        wc::shade_wet_batch(params, frame, lighting, batch.inputs(), batch.outputs());
+        wc::shade_wet_batch_reference(params, frame, lighting, batch.inputs(), batch.outputs());
         return glm::vec3(batch.r[0], batch.g[0], batch.b[0]);
     };
     const auto near = [](glm::vec3 a, glm::vec3 b) { return glm::length(a - b) <= 1e-5f * glm::length(b); };
@@ -449,13 +449,13 @@ TEST_CASE("hard: D exactly equal to w counts as wet through the float path", "[h
         batch.push(uv, p, kUp, kUp, {0.5f, 0.5f, 0.5f});
         wc::WetFrame frame = wc::make_wet_frame(params, double(t));
         REQUIRE(frame.time == t);
-        wc::shade_wet_batch(params, frame, lighting, batch.inputs(), batch.outputs());
+        wc::shade_wet_batch_reference(params, frame, lighting, batch.inputs(), batch.outputs());
         INFO("D = w = " << D << " at t = " << t);
         REQUIRE(batch.mask[0] == 1.0f - D);
         // One float step less time: w < D, dry.
         frame.time = std::nextafter(t, -1.0f);
         if (wc::mask_threshold(frame.time, moving, stat) < D) {
-            wc::shade_wet_batch(params, frame, lighting, batch.inputs(), batch.outputs());
+            wc::shade_wet_batch_reference(params, frame, lighting, batch.inputs(), batch.outputs());
             REQUIRE(batch.mask[0] == 0.0f);
         }
     }

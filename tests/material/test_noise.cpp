@@ -260,7 +260,7 @@ TEST_CASE("noise3 of NaN or infinite or huge coordinates is defined", "[noise]")
     CHECK(wc::noise3_double(1e300, 0.25, 0.5) == wc::noise3_double(0.0, 0.25, 0.5));
 }
 
-TEST_CASE("n01 clamps to the unit interval and noise3_batch is noise3 per point", "[noise]") {
+TEST_CASE("n01 clamps to the unit interval and noise3_batch_reference is noise3 per point", "[noise]") {
     CHECK(wc::n01(0.0f) == 0.5f);
     CHECK(wc::n01(1.0f) == 1.0f);
     CHECK(wc::n01(-1.0f) == 0.0f);
@@ -275,7 +275,7 @@ TEST_CASE("n01 clamps to the unit interval and noise3_batch is noise3 per point"
     for (size_t n : {size_t(0), size_t(1), size_t(5), size_t(64), size_t(1001)}) {
         std::vector<float> x(n), y(n), z(n), out(n, -7.0f);
         for (size_t k = 0; k < n; ++k) x[k] = coord(rng), y[k] = coord(rng), z[k] = coord(rng);
-        wc::noise3_batch(x.data(), y.data(), z.data(), out.data(), n);
+        wc::noise3_batch_reference(x.data(), y.data(), z.data(), out.data(), n);
         for (size_t k = 0; k < n; ++k) REQUIRE(out[k] == wc::noise3(x[k], y[k], z[k]));
     }
 }

@@ -483,7 +483,7 @@ TEST_CASE("probe lighting of a constant environment", "[probe]") {
         diffuse_only.specular = nullptr;
         const float k_d = 0.7f;
         std::vector<float> r(batch.n, 0.0f), g(batch.n, 0.0f), b(batch.n, 0.0f);
-        wc::probe_lighting_batch(diffuse_only, batch.inputs(0, batch.n, k_d, 1.0f), r.data(), g.data(), b.data());
+        wc::probe_lighting_batch_reference(diffuse_only, batch.inputs(0, batch.n, k_d, 1.0f), r.data(), g.data(), b.data());
         for (size_t k = 0; k < batch.n; ++k) {
             CHECK(r[k] == Approx(k_d * batch.cr[k] * L.x).epsilon(1e-5));
             CHECK(g[k] == Approx(k_d * batch.cg[k] * L.y).epsilon(1e-5));
@@ -493,7 +493,7 @@ TEST_CASE("probe lighting of a constant environment", "[probe]") {
         std::fill(r.begin(), r.end(), 1.0f), std::fill(g.begin(), g.end(), 2.0f), std::fill(b.begin(), b.end(), 3.0f);
         const float k_s = 1.5f;
         const wc::ProbeInputs in = batch.inputs(0, batch.n, k_d, k_s);
-        wc::probe_lighting_batch(probe.view, in, r.data(), g.data(), b.data());
+        wc::probe_lighting_batch_reference(probe.view, in, r.data(), g.data(), b.data());
         for (size_t k = 0; k < batch.n; ++k) {
             INFO("point " << k);
             REQUIRE(std::isfinite(r[k]));
@@ -528,7 +528,7 @@ TEST_CASE("probe lighting stays finite for degenerate inputs and empty probes", 
     wc::ProbeView nothing;
     for (const wc::ProbeView* view : {&probe.view, &no_lut, &zero_size, &nothing}) {
         std::vector<float> r(batch.n, 0.0f), g(batch.n, 0.0f), b(batch.n, 0.0f);
-        wc::probe_lighting_batch(*view, batch.inputs(0, batch.n), r.data(), g.data(), b.data());
+        wc::probe_lighting_batch_reference(*view, batch.inputs(0, batch.n), r.data(), g.data(), b.data());
         bool finite = true;
         for (size_t k = 0; k < batch.n; ++k) finite &= std::isfinite(r[k]) && std::isfinite(g[k]) && std::isfinite(b[k]);
         CHECK(finite);
@@ -545,7 +545,7 @@ TEST_CASE("probe lighting stays finite for degenerate inputs and empty probes", 
         in.cr = in.cg = in.cb = &c;
         in.roughness = &rough, in.specular = &spec;
         float r = 0, g = 0, b = 0;
-        wc::probe_lighting_batch(probe.view, in, &r, &g, &b);
+        wc::probe_lighting_batch_reference(probe.view, in, &r, &g, &b);
         return glm::vec3(r, g, b);
     };
     CHECK(one(zero) == one(vdir));
@@ -571,7 +571,7 @@ TEST_CASE("probe lighting SIMD matches the scalar reference on every target", "[
                     std::vector<float> rr = rs, gr = gs, br = bs;
                     const wc::ProbeInputs in = batch.inputs(shift, m, 0.9f, 1.1f);
                     wc::probe_lighting_batch_simd(view, in, rs.data() + 1, gs.data() + 1, bs.data() + 1);
-                    wc::probe_lighting_batch(view, in, rr.data() + 1, gr.data() + 1, br.data() + 1);
+                    wc::probe_lighting_batch_reference(view, in, rr.data() + 1, gr.data() + 1, br.data() + 1);
                     bool same = true;
                     for (size_t k = 0; k < m + 2; ++k) same &= rs[k] == rr[k] && gs[k] == gr[k] && bs[k] == br[k];
                     CHECK(same);
@@ -612,8 +612,8 @@ TEST_CASE("probe lighting timing scalar vs SIMD", "[.probe_bench]") {
         }
         return best / double(batch.n) * 1e9;
     };
-    const double scalar = time([&] { wc::probe_lighting_batch(probe.view, in, r.data(), g.data(), b.data()); });
-    std::printf("probe_lighting_batch scalar: %.1f ns/point\n", scalar);
+    const double scalar = time([&] { wc::probe_lighting_batch_reference(probe.view, in, r.data(), g.data(), b.data()); });
+    std::printf("probe_lighting_batch_reference scalar: %.1f ns/point\n", scalar);
     for (const wc::SimdTarget& t : wc::supported_simd_targets()) {
         const wc::ScopedSimdTarget scope(t);
         const double simd = time([&] { wc::probe_lighting_batch_simd(probe.view, in, r.data(), g.data(), b.data()); });

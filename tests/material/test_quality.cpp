@@ -151,8 +151,8 @@ TEST_CASE("fast Smith-GGX radiance stays within the V bound of the exact radianc
         params.roughness = roughness;
         params.specular = 1.0f;
         Outputs exact(batch.n), fast(batch.n);
-        wc::shade_dry_batch(params, lighting, batch.inputs(0, batch.n, {}), exact.view());
-        wc::shade_dry_batch(params, lighting, batch.inputs(0, batch.n, kFast), fast.view());
+        wc::shade_dry_batch_reference(params, lighting, batch.inputs(0, batch.n, {}), exact.view());
+        wc::shade_dry_batch_reference(params, lighting, batch.inputs(0, batch.n, kFast), fast.view());
         bool in_bound = true, some_lower = false;
         for (size_t k = 0; k < batch.n; ++k)
             for (int c = 0; c < 3; ++c) {
@@ -184,12 +184,12 @@ TEST_CASE("shade batches in SIMD with fast_smith give the scalar bits on every t
                     INFO("lights " << light_count << " n " << n << " shift " << shift);
                     Outputs simd(n), ref(n), wet_simd(n), wet_ref(n);
                     wc::shade_dry_batch_simd(dry, lighting, batch.inputs(shift, n, kFast), simd.view());
-                    wc::shade_dry_batch(dry, lighting, batch.inputs(shift, n, kFast), ref.view());
+                    wc::shade_dry_batch_reference(dry, lighting, batch.inputs(shift, n, kFast), ref.view());
                     CHECK(simd.r == ref.r);
                     CHECK(simd.g == ref.g);
                     CHECK(simd.b == ref.b);
                     wc::shade_wet_batch_simd(wet, frame, lighting, batch.inputs(shift, n, kFast), wet_simd.view());
-                    wc::shade_wet_batch(wet, frame, lighting, batch.inputs(shift, n, kFast), wet_ref.view());
+                    wc::shade_wet_batch_reference(wet, frame, lighting, batch.inputs(shift, n, kFast), wet_ref.view());
                     CHECK(wet_simd.mask == wet_ref.mask);
                     CHECK(wet_simd.r == wet_ref.r);
                     CHECK(wet_simd.g == wet_ref.g);
@@ -268,9 +268,9 @@ TEST_CASE("filtered M stays in 0 to 1-D and equals the hard M for zero derivativ
         return in;
     };
     Outputs hard(batch.n), zero(batch.n), none(batch.n);
-    wc::shade_wet_batch(params, frame, lighting, batch.inputs(0, batch.n, {}), hard.view());
-    wc::shade_wet_batch(params, frame, lighting, zero_derivatives(), zero.view());
-    wc::shade_wet_batch(params, frame, lighting, batch.inputs(0, batch.n, kFilter, false), none.view());
+    wc::shade_wet_batch_reference(params, frame, lighting, batch.inputs(0, batch.n, {}), hard.view());
+    wc::shade_wet_batch_reference(params, frame, lighting, zero_derivatives(), zero.view());
+    wc::shade_wet_batch_reference(params, frame, lighting, batch.inputs(0, batch.n, kFilter, false), none.view());
     CHECK(zero.mask == hard.mask);
     CHECK(zero.r == hard.r);
     CHECK(none.mask == hard.mask);
@@ -288,7 +288,7 @@ TEST_CASE("filtered M stays in 0 to 1-D and equals the hard M for zero derivativ
     });
 }
 
-TEST_CASE("mask_M_filtered_batch gives the bits of mask_M_filtered on every target", "[quality]") {
+TEST_CASE("mask_M_filtered_batch_simd gives the bits of mask_M_filtered on every target", "[quality]") {
     const Batch batch(3000, 7);
     wc::WetParams params_set[3];
     params_set[1].f = 1.5f;  // powf per lane: w and so M bit-exact to the scalar everywhere
@@ -303,12 +303,12 @@ TEST_CASE("mask_M_filtered_batch gives the bits of mask_M_filtered on every targ
                         INFO("f " << params.f << " octaves " << params.mask_octaves << " t " << t << " n " << n << " shift " << shift);
                         const size_t s = shift;
                         std::vector<float> M(n + 2, 7.0f), w(n + 1);
-                        wc::mask_M_filtered_batch(params, frame, batch.u.data() + s, batch.v.data() + s,
+                        wc::mask_M_filtered_batch_simd(params, frame, batch.u.data() + s, batch.v.data() + s,
                                                   batch.dudx.data() + s, batch.dvdx.data() + s,
                                                   batch.dudy.data() + s, batch.dvdy.data() + s,
                                                   batch.px.data() + s, batch.py.data() + s,
                                                   batch.pz.data() + s, M.data(), n);
-                        wc::mask_threshold_batch(params, frame, batch.px.data() + s, batch.py.data() + s,
+                        wc::mask_threshold_batch_simd(params, frame, batch.px.data() + s, batch.py.data() + s,
                                                  batch.pz.data() + s, w.data(), n);
                         bool same_given_w = true;
                         size_t differs = 0;
@@ -331,7 +331,7 @@ TEST_CASE("mask_M_filtered_batch gives the bits of mask_M_filtered on every targ
             });
 }
 
-TEST_CASE("shade_wet_batch_simd with mask_filter follows shade_wet_batch on every target", "[quality]") {
+TEST_CASE("shade_wet_batch_simd with mask_filter follows shade_wet_batch_reference on every target", "[quality]") {
     const Batch batch(2000, 8);
     wc::WetParams params_set[2];
     params_set[1].f = 1.5f;
@@ -348,7 +348,7 @@ TEST_CASE("shade_wet_batch_simd with mask_filter follows shade_wet_batch on ever
                             INFO("f " << params.f << " fast " << quality.fast_smith << " t " << t << " n " << n << " shift " << shift);
                             Outputs simd(n), ref(n);
                             wc::shade_wet_batch_simd(params, frame, lighting, batch.inputs(shift, n, quality), simd.view());
-                            wc::shade_wet_batch(params, frame, lighting, batch.inputs(shift, n, quality), ref.view());
+                            wc::shade_wet_batch_reference(params, frame, lighting, batch.inputs(shift, n, quality), ref.view());
                             bool same = true;
                             size_t mask_differs = 0;
                             for (size_t k = 0; k < n; ++k) {
@@ -386,8 +386,8 @@ TEST_CASE("quality options keep every output finite for hostile input", "[qualit
                 CHECK(in_range);
             };
             Outputs ref(batch.n), dry(batch.n);
-            wc::shade_wet_batch(params, frame, lighting, batch.inputs(0, batch.n, quality), ref.view());
-            wc::shade_dry_batch(wc::DryParams{0.0f, 1.0f, 1.0f, 1.0f}, lighting, batch.inputs(0, batch.n, quality), dry.view());
+            wc::shade_wet_batch_reference(params, frame, lighting, batch.inputs(0, batch.n, quality), ref.view());
+            wc::shade_dry_batch_reference(wc::DryParams{0.0f, 1.0f, 1.0f, 1.0f}, lighting, batch.inputs(0, batch.n, quality), dry.view());
             check(ref);
             CHECK(dry.all_finite());
             for_each_target([&] {

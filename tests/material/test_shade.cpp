@@ -82,14 +82,14 @@ bool finite(float x) { return std::isfinite(x); }
 
 }  // namespace
 
-TEST_CASE("shade_wet_batch equals the scalar functions point by point", "[shade]") {
+TEST_CASE("shade_wet_batch_reference equals the scalar functions point by point", "[shade]") {
     const wc::WetParams params;
     const wc::AnalyticLighting lighting = two_lights();
     for (size_t count : {size_t(1), size_t(7), size_t(33)})
         for (double t : {0.0, 0.3, 0.6, 1e6}) {
             Batch batch(count, unsigned(count * 31 + t * 10));
             const wc::WetFrame frame = wc::make_wet_frame(params, t);
-            wc::shade_wet_batch(params, frame, lighting, batch.inputs(), batch.outputs());
+            wc::shade_wet_batch_reference(params, frame, lighting, batch.inputs(), batch.outputs());
             int wet = 0;
             for (size_t k = 0; k < count; ++k) {
                 const float D = wc::mask_D(params, {batch.u[k], batch.v[k]});
@@ -114,7 +114,7 @@ TEST_CASE("shade_wet_batch equals the scalar functions point by point", "[shade]
         }
 }
 
-TEST_CASE("shade_wet_batch without a mask output and with no lights", "[shade]") {
+TEST_CASE("shade_wet_batch_reference without a mask output and with no lights", "[shade]") {
     const wc::WetParams params;
     Batch batch(9, 5);
     wc::AnalyticLighting ambient_only;
@@ -122,7 +122,7 @@ TEST_CASE("shade_wet_batch without a mask output and with no lights", "[shade]")
     const wc::WetFrame frame = wc::make_wet_frame(params, 0.6);
     std::vector<float> sentinel(9, -1.0f);
     batch.mask = sentinel;
-    wc::shade_wet_batch(params, frame, ambient_only, batch.inputs(), batch.outputs(false));
+    wc::shade_wet_batch_reference(params, frame, ambient_only, batch.inputs(), batch.outputs(false));
     CHECK(batch.mask == sentinel);
     for (size_t k = 0; k < 9; ++k) {
         const glm::vec3 p(batch.px[k], batch.py[k], batch.pz[k]);
@@ -151,7 +151,7 @@ TEST_CASE("shade batches give no NaN for zero or non-finite normals and view vec
     batch.ny[3] = nan;
     batch.vz[4] = INFINITY;
     batch.nx[5] = 1e-20f, batch.ny[5] = 0.0f, batch.nz[5] = 0.0f;
-    wc::shade_wet_batch(params, frame, lighting, batch.inputs(), batch.outputs());
+    wc::shade_wet_batch_reference(params, frame, lighting, batch.inputs(), batch.outputs());
     for (size_t k = 0; k < 6; ++k) {
         INFO("point " << k);
         CHECK(finite(batch.r[k]));
@@ -179,7 +179,7 @@ TEST_CASE("shade batches give no NaN for zero or non-finite normals and view vec
     CHECK(batch.b[2] == expected_at(2, z, z).z);
 
     // The dry kernel uses the same fallbacks.
-    wc::shade_dry_batch(wc::DryParams{}, lighting, batch.inputs(), batch.outputs());
+    wc::shade_dry_batch_reference(wc::DryParams{}, lighting, batch.inputs(), batch.outputs());
     for (size_t k = 0; k < 6; ++k) {
         CHECK(finite(batch.r[k]));
         CHECK(finite(batch.g[k]));
@@ -187,7 +187,7 @@ TEST_CASE("shade batches give no NaN for zero or non-finite normals and view vec
     }
 }
 
-TEST_CASE("shade_dry_batch is the BRDF with C = B and the dry roughness and specular", "[shade]") {
+TEST_CASE("shade_dry_batch_reference is the BRDF with C = B and the dry roughness and specular", "[shade]") {
     const wc::AnalyticLighting lighting = two_lights();
     wc::DryParams dry;
     dry.roughness = 0.6f;
@@ -195,7 +195,7 @@ TEST_CASE("shade_dry_batch is the BRDF with C = B and the dry roughness and spec
     dry.k_s = 0.8f;
     for (size_t count : {size_t(1), size_t(7), size_t(33)}) {
         Batch batch(count, unsigned(count));
-        wc::shade_dry_batch(dry, lighting, batch.inputs(), batch.outputs());
+        wc::shade_dry_batch_reference(dry, lighting, batch.inputs(), batch.outputs());
         for (size_t k = 0; k < count; ++k) {
             const glm::vec3 expected =
                 radiance(lighting, unit(batch.nx[k], batch.ny[k], batch.nz[k]),
@@ -216,10 +216,10 @@ TEST_CASE("a wet batch where nothing is wet equals the dry batch with J and Y", 
     const wc::AnalyticLighting lighting = two_lights();
     Batch wet(33, 2), dry(33, 2);
     // t = -10 puts w below 0 everywhere: M = 0, so C = B, R = J, S = Y exactly.
-    wc::shade_wet_batch(params, wc::make_wet_frame(params, -10.0), lighting, wet.inputs(),
+    wc::shade_wet_batch_reference(params, wc::make_wet_frame(params, -10.0), lighting, wet.inputs(),
                         wet.outputs());
     wc::DryParams as_dry{params.roughness_dry, params.specular_dry, params.k_d, params.k_s};
-    wc::shade_dry_batch(as_dry, lighting, dry.inputs(), dry.outputs());
+    wc::shade_dry_batch_reference(as_dry, lighting, dry.inputs(), dry.outputs());
     CHECK(wet.mask == std::vector<float>(33, 0.0f));
     CHECK(wet.r == dry.r);
     CHECK(wet.g == dry.g);

@@ -89,7 +89,7 @@ using wc::test::for_each_target;
 
 }  // namespace
 
-TEST_CASE("shade_dry_batch_simd is bit-exact to shade_dry_batch", "[shade_simd]") {
+TEST_CASE("shade_dry_batch_simd is bit-exact to shade_dry_batch_reference", "[shade_simd]") {
     const Batch batch(1100, 1);
     wc::DryParams params_set[3];
     params_set[1].roughness = 0.0f;  // R = 0: the alpha floor
@@ -106,7 +106,7 @@ TEST_CASE("shade_dry_batch_simd is bit-exact to shade_dry_batch", "[shade_simd]"
                         INFO("lights " << light_count << " n " << n << " shift " << shift);
                         Outputs simd(n, shift), ref(n, shift);
                         wc::shade_dry_batch_simd(params, lighting, batch.inputs(shift, n), simd.view(true));
-                        wc::shade_dry_batch(params, lighting, batch.inputs(shift, n), ref.view(true));
+                        wc::shade_dry_batch_reference(params, lighting, batch.inputs(shift, n), ref.view(true));
                         bool same = true;
                         for (size_t k = 0; k < simd.r.size(); ++k)
                             same &= simd.r[k] == ref.r[k] && simd.g[k] == ref.g[k] &&
@@ -117,7 +117,7 @@ TEST_CASE("shade_dry_batch_simd is bit-exact to shade_dry_batch", "[shade_simd]"
             });
 }
 
-TEST_CASE("shade_wet_batch_simd is bit-exact to shade_wet_batch where the mask agrees", "[shade_simd]") {
+TEST_CASE("shade_wet_batch_simd is bit-exact to shade_wet_batch_reference where the mask agrees", "[shade_simd]") {
     const Batch batch(3000, 2);
     wc::WetParams params_set[3];
     params_set[1].f = 1.5f;  // powf per lane: M bit-exact everywhere
@@ -137,7 +137,7 @@ TEST_CASE("shade_wet_batch_simd is bit-exact to shade_wet_batch where the mask a
                             INFO("t " << t << " f " << params.f << " lights " << light_count << " n " << n << " shift " << shift);
                             Outputs simd(n, shift), ref(n, shift);
                             wc::shade_wet_batch_simd(params, frame, lighting, batch.inputs(shift, n), simd.view(true));
-                            wc::shade_wet_batch(params, frame, lighting, batch.inputs(shift, n), ref.view(true));
+                            wc::shade_wet_batch_reference(params, frame, lighting, batch.inputs(shift, n), ref.view(true));
                             bool same = true;
                             size_t mask_differs = 0;
                             for (size_t k = 0; k < simd.r.size(); ++k) {

@@ -64,7 +64,7 @@ std::vector<wc::WetParams> parameter_sets() {
 
 }  // namespace
 
-TEST_CASE("mask_D_batch is bit-exact to mask_D on every target", "[wet_simd]") {
+TEST_CASE("mask_D_batch_simd is bit-exact to mask_D on every target", "[wet_simd]") {
     const Batch b = random_batch(1, 2051);
     for (const wc::WetParams& params : parameter_sets()) {
         INFO("F_m " << params.mask_frequency << " O " << params.mask_octaves << " g "
@@ -74,7 +74,7 @@ TEST_CASE("mask_D_batch is bit-exact to mask_D on every target", "[wet_simd]") {
         for_each_target([&] {
             for (size_t n : {size_t(0), size_t(1), size_t(7), size_t(33), size_t(300), b.size()}) {
                 std::vector<float> out(n + 1, -5.0f);
-                wc::mask_D_batch(params, b.u.data(), b.v.data(), out.data(), n);
+                wc::mask_D_batch_simd(params, b.u.data(), b.v.data(), out.data(), n);
                 bool same = out[n] == -5.0f;
                 for (size_t k = 0; k < n; ++k) same &= out[k] == ref[k];
                 INFO("n " << n);
@@ -84,7 +84,7 @@ TEST_CASE("mask_D_batch is bit-exact to mask_D on every target", "[wet_simd]") {
     }
 }
 
-TEST_CASE("moving_term_batch is bit-exact to moving_term at small and huge t", "[wet_simd]") {
+TEST_CASE("moving_term_batch_simd is bit-exact to moving_term at small and huge t", "[wet_simd]") {
     const Batch b = random_batch(2, 1500);
     for (const wc::WetParams& params : parameter_sets())
         for (double t : {0.0, 0.3, 17.25, 12345.678, 1e6, 3.7e7}) {
@@ -95,7 +95,7 @@ TEST_CASE("moving_term_batch is bit-exact to moving_term at small and huge t", "
                 ref[k] = wc::moving_term(params, frame, glm::vec3(b.px[k], b.py[k], b.pz[k]));
             for_each_target([&] {
                 std::vector<float> out(b.size());
-                wc::moving_term_batch(params, frame, b.px.data(), b.py.data(), b.pz.data(), out.data(),
+                wc::moving_term_batch_simd(params, frame, b.px.data(), b.py.data(), b.pz.data(), out.data(),
                                       b.size());
                 bool same = true;
                 for (size_t k = 0; k < b.size(); ++k) same &= out[k] == ref[k];
@@ -104,7 +104,7 @@ TEST_CASE("moving_term_batch is bit-exact to moving_term at small and huge t", "
         }
 }
 
-TEST_CASE("moving_term_batch stays within 1e-5 of the double path at t = 1e6", "[wet_simd]") {
+TEST_CASE("moving_term_batch_simd stays within 1e-5 of the double path at t = 1e6", "[wet_simd]") {
     // No drift or blockiness as t grows (spec "Large coordinates"): the lattice offset is
     // split in double by make_wet_frame, the kernel adds it in integers.
     const wc::WetParams params;
@@ -113,7 +113,7 @@ TEST_CASE("moving_term_batch stays within 1e-5 of the double path at t = 1e6", "
         const wc::WetFrame frame = wc::make_wet_frame(params, t);
         for_each_target([&] {
             std::vector<float> out(b.size());
-            wc::moving_term_batch(params, frame, b.px.data(), b.py.data(), b.pz.data(), out.data(), b.size());
+            wc::moving_term_batch_simd(params, frame, b.px.data(), b.py.data(), b.pz.data(), out.data(), b.size());
             double worst = 0.0;
             for (size_t k = 0; k < b.size(); ++k)
                 worst = std::max(worst, std::fabs(out[k] - wc::moving_term_double(params, t, b.px[k], b.py[k], b.pz[k])));
@@ -123,7 +123,7 @@ TEST_CASE("moving_term_batch stays within 1e-5 of the double path at t = 1e6", "
     }
 }
 
-TEST_CASE("static_term_batch is within 1 ulp of static_term for f = 2 and bit-exact for other f", "[wet_simd]") {
+TEST_CASE("static_term_batch_simd is within 1 ulp of static_term for f = 2 and bit-exact for other f", "[wet_simd]") {
     const Batch b = random_batch(4, 20000);
     for (float f : {2.0f, 0.0f, 1.0f, 1.5f, 3.7f, 0.5f}) {
         wc::WetParams params;
@@ -133,7 +133,7 @@ TEST_CASE("static_term_batch is within 1 ulp of static_term for f = 2 and bit-ex
             ref[k] = wc::static_term(params, glm::vec3(b.px[k], b.py[k], b.pz[k]));
         for_each_target([&] {
             std::vector<float> out(b.size());
-            wc::static_term_batch(params, b.px.data(), b.py.data(), b.pz.data(), out.data(), b.size());
+            wc::static_term_batch_simd(params, b.px.data(), b.py.data(), b.pz.data(), out.data(), b.size());
             int64_t worst = 0;
             size_t differing = 0;
             for (size_t k = 0; k < b.size(); ++k) {
@@ -153,16 +153,16 @@ TEST_CASE("static_term_batch is within 1 ulp of static_term for f = 2 and bit-ex
     }
 }
 
-TEST_CASE("mask_threshold_batch is the reference arithmetic on the kernels' terms", "[wet_simd]") {
+TEST_CASE("mask_threshold_batch_simd is the reference arithmetic on the kernels' terms", "[wet_simd]") {
     const Batch b = random_batch(5, 3000);
     for (const wc::WetParams& params : parameter_sets())
         for (double t : {0.0, 0.3, 0.6, 1e6}) {
             const wc::WetFrame frame = wc::make_wet_frame(params, t);
             for_each_target([&] {
                 std::vector<float> w(b.size()), moving(b.size()), stat(b.size());
-                wc::mask_threshold_batch(params, frame, b.px.data(), b.py.data(), b.pz.data(), w.data(), b.size());
-                wc::moving_term_batch(params, frame, b.px.data(), b.py.data(), b.pz.data(), moving.data(), b.size());
-                wc::static_term_batch(params, b.px.data(), b.py.data(), b.pz.data(), stat.data(), b.size());
+                wc::mask_threshold_batch_simd(params, frame, b.px.data(), b.py.data(), b.pz.data(), w.data(), b.size());
+                wc::moving_term_batch_simd(params, frame, b.px.data(), b.py.data(), b.pz.data(), moving.data(), b.size());
+                wc::static_term_batch_simd(params, b.px.data(), b.py.data(), b.pz.data(), stat.data(), b.size());
                 bool same = true;
                 double worst = 0.0;
                 for (size_t k = 0; k < b.size(); ++k) {
@@ -182,7 +182,7 @@ TEST_CASE("mask_threshold_batch is the reference arithmetic on the kernels' term
         }
 }
 
-TEST_CASE("mask_M_batch is mask_M of the kernels' D and w and differs from the reference only on print edges", "[wet_simd]") {
+TEST_CASE("mask_M_batch_simd is mask_M of the kernels' D and w and differs from the reference only on print edges", "[wet_simd]") {
     const Batch b = random_batch(6, 20000);
     for (const wc::WetParams& params : parameter_sets())
         for (double t : {0.0, 0.3, 0.6, 1.5}) {
@@ -190,9 +190,9 @@ TEST_CASE("mask_M_batch is mask_M of the kernels' D and w and differs from the r
             for_each_target([&] {
                 const size_t n = b.size();
                 std::vector<float> M(n), D(n), w(n);
-                wc::mask_M_batch(params, frame, b.u.data(), b.v.data(), b.px.data(), b.py.data(), b.pz.data(), M.data(), n);
-                wc::mask_D_batch(params, b.u.data(), b.v.data(), D.data(), n);
-                wc::mask_threshold_batch(params, frame, b.px.data(), b.py.data(), b.pz.data(), w.data(), n);
+                wc::mask_M_batch_simd(params, frame, b.u.data(), b.v.data(), b.px.data(), b.py.data(), b.pz.data(), M.data(), n);
+                wc::mask_D_batch_simd(params, b.u.data(), b.v.data(), D.data(), n);
+                wc::mask_threshold_batch_simd(params, frame, b.px.data(), b.py.data(), b.pz.data(), w.data(), n);
                 bool same = true;
                 size_t edge_flips = 0;
                 bool flips_on_edges = true;

@@ -104,7 +104,7 @@ TileResult run_tile(const RandomTriangles& tris, const wc::TileRegion& region, b
     std::vector<const wc::SetupTriangle*> list;
     for (const wc::SetupTriangle& t : tris.setup) list.push_back(&t);
     if (simd)
-        wc::raster_triangles(list.data(), uint32_t(list.size()), region, r.depth.data(), r.ids.data(), r.raster);
+        wc::raster_triangles_simd(list.data(), uint32_t(list.size()), region, r.depth.data(), r.ids.data(), r.raster);
     else
         for (uint32_t k = 0; k < list.size(); ++k)
             wc::raster_triangle_reference(*list[k], k, region, r.depth.data(), r.ids.data(), r.raster);
@@ -120,7 +120,7 @@ TileResult run_tile(const RandomTriangles& tris, const wc::TileRegion& region, b
             }
         }
         if (simd)
-            wc::gather_triangle(tris.gather[k], k, region, r.ids.data(), *r.batch, r.gather);
+            wc::gather_triangle_simd(tris.gather[k], k, region, r.ids.data(), *r.batch, r.gather);
         else
             wc::gather_triangle_reference(tris.gather[k], k, region, r.ids.data(), *r.batch, r.gather);
     }
@@ -244,7 +244,7 @@ TEST_CASE("SIMD tile resolve writes the tile's rows exactly as the reference, an
         REQUIRE(last[1] == (ids[p] == wc::kNoTriangle ? background[1] : g[p]));
         for_each_target([&](const char*) {
             std::vector<float> got(expected.size(), -7.0f);
-            wc::resolve_tile(tile, ids.data(), r.data(), g.data(), b.data(), background, got.data(), frame_width);
+            wc::resolve_tile_simd(tile, ids.data(), r.data(), g.data(), b.data(), background, got.data(), frame_width);
             REQUIRE(std::memcmp(got.data(), expected.data(), got.size() * sizeof(float)) == 0);
         });
         size_t untouched = 0;
