@@ -1,6 +1,8 @@
-// Hard cases that fail today because of the pipeline or the rasterizer (engine/pipeline.cpp,
-// engine/raster.cpp), which are being rewritten by their owner: each test states the input, what
-// happens and what should happen (issue 7). Move a test to test_hard_render.cpp once it passes.
+// Coordinate extremes of the whole frame, found by the hard-case tests and fixed since (both
+// cases pass): quads 1e10 to 1e30 times the screen are covered exactly once while the clipped
+// vertices can still be placed to 1/256 px (up to 2^42 times w) and refused and counted beyond
+// it (triangles_out_of_range); instances scaled by 1e-20 and 1e20 keep finite normals and shade
+// like scale 1. The comment above each test gives its input and the failure it once showed.
 #include "engine/pipeline/pipeline.h"
 #include "engine/scene/scene.h"
 #include "tests/support.h"
