@@ -4,6 +4,7 @@
 
 #include <sys/stat.h>
 
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <cstring>
@@ -220,12 +221,13 @@ struct Table {
 }  // namespace
 
 std::vector<unsigned char> png_rgba(int width, int height, const std::vector<unsigned char>& rgba) {
-    std::vector<unsigned char> raw;
-    for (int y = 0; y < height; ++y) {
-        raw.push_back(0);  // filter: none
-        raw.insert(raw.end(), rgba.begin() + std::ptrdiff_t(size_t(y) * width * 4),
-                   rgba.begin() + std::ptrdiff_t(size_t(y + 1) * width * 4));
-    }
+    // Each row: filter byte 0 (none), then the row's RGBA. Sized once and copied into (not
+    // push_back + insert, which GCC 12 misreads as an overflow: -Wstringop-overflow).
+    const size_t row_bytes = size_t(width) * 4;
+    std::vector<unsigned char> raw(size_t(height) * (row_bytes + 1), 0);
+    for (size_t y = 0; y < size_t(height); ++y)
+        std::copy_n(rgba.begin() + std::ptrdiff_t(y * row_bytes), row_bytes,
+                    raw.begin() + std::ptrdiff_t(y * (row_bytes + 1) + 1));
     // zlib stream of stored deflate blocks.
     std::vector<unsigned char> z = {0x78, 0x01};
     for (size_t at = 0; at < raw.size() || at == 0;) {
