@@ -4,7 +4,12 @@
 
 #include "engine/core/error.h"
 #include "engine/pipeline/pipeline.h"
+#include "engine/profile/budget.h"
+#include "engine/profile/device.h"
+#include "engine/profile/heatmap.h"
+#include "engine/profile/host.h"
 #include "engine/profile/profile.h"
+#include "engine/profile/report.h"
 #include "engine/raster/raster.h"
 #include "engine/scene/scene.h"
 #include "engine/core/staged_file.h"

@@ -1,10 +1,15 @@
-// The profiler and the device budget model (engine/profile.h): the budget formula, device files,
+// The profiler and the device budget model (engine/profile/): the budget formula, device files,
 // the counters' identities, stage times adding up to the frame, counters independent of the
 // thread count, and the heatmap / CSV outputs.
 #include "engine/core/error.h"
 #include "engine/image/image_io.h"
 #include "engine/pipeline/pipeline.h"
+#include "engine/profile/budget.h"
+#include "engine/profile/device.h"
+#include "engine/profile/heatmap.h"
+#include "engine/profile/host.h"
 #include "engine/profile/profile.h"
+#include "engine/profile/report.h"
 #include "engine/raster/raster.h"
 #include "engine/scene/scene.h"
 #include "tests/support.h"
@@ -311,4 +316,27 @@ TEST_CASE("profile: heatmap and blocks.csv have the frame's block dimensions", "
     CHECK(rows == size_t(38 * 13));
     CHECK(last.rfind("37,12,296,96,", 0) == 0);
     fs::remove_all(dir);
+}
+
+// The report's host line reads /proc/cpuinfo, whose lines differ per architecture: x86 has
+// "model name", aarch64 "CPU implementer" / "CPU part" per core and no model name.
+TEST_CASE("profile: the CPU is named from x86 and aarch64 /proc/cpuinfo and unknown otherwise", "[profile]") {
+    CHECK(wc::cpu_name_from_cpuinfo("processor\t: 0\nvendor_id\t: AuthenticAMD\nmodel name\t: AMD EPYC 7B13\n"
+                                    "processor\t: 1\nmodel name\t: AMD EPYC 7B13\n") == "AMD EPYC 7B13");
+    const std::string neoverse = "processor\t: 0\nBogoMIPS\t: 50.00\nFeatures\t: fp asimd\nCPU implementer\t: 0x41\n"
+                                 "CPU architecture: 8\nCPU variant\t: 0x3\nCPU part\t: 0xd0c\nCPU revision\t: 1\n\n";
+    CHECK(wc::cpu_name_from_cpuinfo(neoverse + neoverse) == "Arm Neoverse-N1");
+    // big.LITTLE: each core type once, in the order the cores are listed.
+    CHECK(wc::cpu_name_from_cpuinfo("CPU implementer\t: 0x41\nCPU part\t: 0xd05\n\nCPU implementer\t: 0x41\n"
+                                    "CPU part\t: 0xd0b\n\nCPU implementer\t: 0x41\nCPU part\t: 0xd05\n") ==
+          "Arm Cortex-A55 + Arm Cortex-A76");
+    // Parts and implementers the tables do not name keep their numbers.
+    CHECK(wc::cpu_name_from_cpuinfo("CPU implementer\t: 0x61\nCPU part\t: 0x22\n") == "Apple part 0x022");
+    CHECK(wc::cpu_name_from_cpuinfo("CPU implementer\t: 0x99\nCPU part\t: 0x001\n") ==
+          "implementer 0x99 part 0x001");
+    CHECK(wc::cpu_name_from_cpuinfo("processor\t: 0\ncpu\t\t: POWER9 (raw), altivec supported\n") ==
+          "POWER9 (raw), altivec supported");
+    CHECK(wc::cpu_name_from_cpuinfo("") == "unknown");
+    CHECK(wc::cpu_name_from_cpuinfo("processor : 0\nmodel name :\n") == "unknown");
+    CHECK(!wc::describe_host(3.0).cpu.empty());
 }
