@@ -30,7 +30,32 @@ struct FrameCounters {
     uint64_t framebuffer_bytes = 0;   // bytes written to the linear float RGB framebuffer
 
     bool operator==(const FrameCounters&) const = default;
+    // Sums another part's counters into these (chunks of the front end, threads of the tile
+    // stage): every counter is a plain count.
+    FrameCounters& operator+=(const FrameCounters& o) {
+        triangles_in += o.triangles_in;
+        triangles_nonfinite += o.triangles_nonfinite;
+        triangles_culled += o.triangles_culled;
+        triangles_clipped += o.triangles_clipped;
+        triangles_out_of_range += o.triangles_out_of_range;
+        triangles_setup += o.triangles_setup;
+        bin_entries += o.bin_entries;
+        tiles_touched += o.tiles_touched;
+        blocks_touched += o.blocks_touched;
+        covered_pixels += o.covered_pixels;
+        shaded_pixels += o.shaded_pixels;
+        helper_pixels += o.helper_pixels;
+        wet_material_pixels += o.wet_material_pixels;
+        wet_pixels += o.wet_pixels;
+        probe_pixels += o.probe_pixels;
+        noise_evaluations += o.noise_evaluations;
+        texel_fetches += o.texel_fetches;
+        framebuffer_bytes += o.framebuffer_bytes;
+        return *this;
+    }
 };
+// operator+= names every counter: a new one must be added there too.
+static_assert(sizeof(FrameCounters) == 18 * sizeof(uint64_t), "FrameCounters::operator+= misses a counter");
 
 // Wall time of each stage of one frame, in milliseconds. The front-end stages are timed as a
 // whole; the per-tile stages are the sum over worker threads of time spent in each, so
