@@ -1,4 +1,5 @@
 #include "apps/commands.h"
+#include "apps/wet_options.h"
 
 #include "engine/core/error.h"
 #include "engine/image/image_io.h"

@@ -28,7 +28,8 @@ set(WETCLOTH_ENGINE_TESTS
   engine/profile/test_profile.cpp
   # hard cases across the stages: the malformed-scene corpus, extreme inputs, hostile frames
   engine/hard/test_hard_corpus.cpp engine/hard/test_hard_extremes.cpp engine/hard/test_hard_render.cpp)
-add_executable(wetcloth_engine_tests main.cpp support.cpp ${WETCLOTH_ENGINE_TESTS})
+# The hard renders apply --set overrides as the CLI does (apps/wet_options.cpp).
+add_executable(wetcloth_engine_tests main.cpp support.cpp ${WETCLOTH_ENGINE_TESTS} ${PROJECT_SOURCE_DIR}/apps/wet_options.cpp)
 target_link_libraries(wetcloth_engine_tests PRIVATE wetcloth_engine wetcloth_options Catch2::Catch2 PkgConfig::OIIO TBB::tbb)
 target_compile_definitions(wetcloth_engine_tests PRIVATE ${WETCLOTH_TEST_DEFINITIONS})
 target_link_libraries(wetcloth_engine_tests PRIVATE embree)  # test_probe.cpp provokes an Embree error

@@ -88,12 +88,4 @@ FrameSetup make_frame_setup(const Scene& scene, int width, int height);
 // Validates settings (sizes 1..kMaxImageSide, finite time >= 0, threads >= 0); throws wc::Error.
 void validate_settings(const RenderSettings& settings);
 
-// Makes every material named in `names` wet (with default parameters unless already wet);
-// "all" makes every material wet. Throws wc::Error naming an unknown material.
-void make_materials_wet(Scene& scene, const std::vector<std::string>& names);
-
-// Applies "NAME=VALUE" overrides to every wet material (and "time" to the scene's time).
-// Throws wc::Error("--set NAME=VALUE: <problem>").
-void apply_wet_overrides(Scene& scene, const std::vector<std::string>& assignments);
-
 }  // namespace wc

@@ -33,7 +33,8 @@ endfunction()
 wetcloth_fuzzer(wetcloth_fuzz_scene fuzz_scene.cpp)
 target_link_libraries(wetcloth_fuzz_scene PRIVATE wetcloth_options wetcloth_engine wetcloth_hard_corpus)
 
-wetcloth_fuzzer(wetcloth_fuzz_eval fuzz_eval.cpp ${CMAKE_SOURCE_DIR}/apps/commands.cpp)
+wetcloth_fuzzer(wetcloth_fuzz_eval fuzz_eval.cpp ${CMAKE_SOURCE_DIR}/apps/commands.cpp
+                ${CMAKE_SOURCE_DIR}/apps/wet_options.cpp)
 target_link_libraries(wetcloth_fuzz_eval PRIVATE wetcloth_options wetcloth_engine CLI11::CLI11)
 
 wetcloth_fuzzer(wetcloth_fuzz_shade fuzz_shade.cpp)

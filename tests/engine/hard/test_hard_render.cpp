@@ -4,6 +4,7 @@
 // every wet parameter at its edges, times up to 1e9, and output sizes from 1x1 to the
 // 8192x8192 limit. Every frame must be finite, non-negative and under the bound the model's
 // clamps give, with counters that add up.
+#include "apps/wet_options.h"
 #include "engine/core/error.h"
 #include "engine/pipeline/pipeline.h"
 #include "engine/raster/raster.h"
