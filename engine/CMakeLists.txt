@@ -9,9 +9,10 @@ set(WETCLOTH_ENGINE_SOURCES
   # gltf: the glTF 2.0 loader
   gltf/gltf_loader.cpp
   # raster: clip, setup, tile raster, gather, resolve (each kernel beside its reference)
-  raster/raster.cpp raster/tile_kernels.cpp raster/tile_kernels_reference.cpp
-  # pipeline: the renderer (vertex -> triangle setup and binning -> tile stage -> shading)
-  pipeline/pipeline.cpp
+  raster/clip.cpp raster/raster.cpp raster/tile_kernels.cpp raster/tile_kernels_reference.cpp
+  # pipeline: the renderer, one file per stage (vertex -> triangle setup and binning -> tile stage -> shading)
+  pipeline/settings.cpp pipeline/renderer.cpp pipeline/front_end.cpp pipeline/tile_stage.cpp
+  pipeline/batch_shading.cpp pipeline/block_costs.cpp
   # image: framebuffer file I/O, image metrics
   image/image_io.cpp image/image_compare.cpp
   # raytrace: the one Embree device

@@ -1,91 +1,10 @@
 // The frame pipeline: vertex -> clip/setup -> bin -> per-tile raster and depth (visibility) ->
 // shade each visible pixel once in 2x2 quads, batched per material -> resolve.
+// One header for the renderer's users: its settings (settings.h) and the renderer (renderer.h).
+// The stages live beside them: front_end.cpp (vertex, triangle setup and binning, merge),
+// tile_stage.cpp (raster, gather, resolve), batch_shading.cpp (a batch's shading) and
+// block_costs.cpp (the profile's per-block charges), sharing renderer_impl.h.
 #pragma once
 
-#include "engine/image/frame.h"
-#include "engine/scene/scene.h"
-#include "wetcloth/material/probe.h"
-#include "wetcloth/material/shade.h"
-
-#include <cstdint>
-#include <memory>
-#include <string>
-#include <vector>
-
-namespace wc {
-
-enum class ShadingMode {
-    Analytic,  // spec "analytic": directional lights + ambient on the diffuse term
-    WetMask,   // debug view of the mask: red = M > 0, green = M (the peer's "wetmask")
-    Probe,     // spec "probe": analytic direct light + image-based light from reflection probes
-};
-const char* shading_mode_name(ShadingMode mode);
-bool parse_shading_mode(const std::string& text, ShadingMode& mode);
-
-// Which implementation of the per-pixel kernels runs: the plain scalar references (the
-// readable spec) or the SIMD versions (Highway, dynamic dispatch). Both give the same image
-// within the tolerance the tests state.
-enum class KernelPath { Simd, Reference };
-const char* kernel_path_name(KernelPath path);
-bool parse_kernel_path(const std::string& text, KernelPath& path);
-
-struct RenderSettings {
-    int width = 1280;
-    int height = 720;
-    int threads = 0;    // 0: every core the machine has
-    double time = 0.3;  // wet animation time t (spec 2.2)
-    ShadingMode mode = ShadingMode::Analytic;
-    KernelPath kernels = KernelPath::Simd;
-    // Collect Frame::profile (per-block costs, the shading stage split into texture, mask
-    // noise, threshold noise, BRDF and probe). Times the mask kernels apart from the BRDF, so
-    // a profiled frame runs unfused kernels: slightly slower, same image.
-    bool profile = false;
-    EnvBrdfMode env_brdf = EnvBrdfMode::SplitSum;  // probe mode's environment BRDF
-    // Quality options (README "Quality options"), each measured by perf/sweep.py: fast
-    // Smith-GGX, the print edge filtered over the pixel footprint (material/shade.h), and the
-    // shading rate of the wet terms: 1 evaluates the mask per pixel, 2 once per 2x2 quad of a
-    // batch (the first pixel of the quad that the batch holds), shared by the quad's pixels.
-    ShadeQuality quality;
-    int wet_shading_rate = 1;
-    // The static term n01(F_a p)^f (spec 2.2: time-independent, "may be precomputed per
-    // vertex") evaluated once per vertex of wet meshes and interpolated, instead of per pixel.
-    // Per-pixel mask only (refused with wet_shading_rate 2).
-    bool static_per_vertex = false;
-};
-
-// Draws one scene repeatedly; keeps its buffers between frames (no per-frame allocation once
-// warm). Not thread-safe: one frame at a time per Renderer.
-class Renderer {
-public:
-    explicit Renderer(const Scene& scene);
-    ~Renderer();
-    Renderer(const Renderer&) = delete;
-    Renderer& operator=(const Renderer&) = delete;
-
-    void render(const RenderSettings& settings, Frame& frame);
-
-    // Probe mode: the probes wet instances sample (kept by pointer: they must outlive the
-    // renderer's use) and, per Scene::instances entry, its probe's index or -1 (no probe: the
-    // analytic ambient stays). Without this call probe mode renders like analytic.
-    void set_probes(std::vector<ProbeView> probes, std::vector<int> instance_probe);
-
-private:
-    struct Impl;
-    std::unique_ptr<Impl> impl_;
-};
-
-// What a frame's camera and lights are, exactly as the renderer sets them up (camera framed
-// to the scene bounds when the file has none, the image's aspect, a default sun and ambient
-// when the file has no light). The reference renderer and the probe planner use the same.
-struct FrameSetup {
-    glm::mat4 view{1.0f}, proj{1.0f}, view_proj{1.0f};
-    glm::mat4 camera_world{1.0f};
-    glm::vec3 camera_position{0.0f};
-    AnalyticLighting lighting;  // ambient_radiance is also the background colour
-};
-FrameSetup make_frame_setup(const Scene& scene, int width, int height);
-
-// Validates settings (sizes 1..kMaxImageSide, finite time >= 0, threads >= 0); throws wc::Error.
-void validate_settings(const RenderSettings& settings);
-
-}  // namespace wc
+#include "engine/pipeline/renderer.h"
+#include "engine/pipeline/settings.h"

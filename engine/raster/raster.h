@@ -1,7 +1,9 @@
-// The fixed-function rasterizer: homogeneous clipping, fixed-point triangle setup with the
-// top-left fill rule, binning into screen tiles, and block coverage. Every kernel here is the
+// The fixed-function rasterizer: fixed-point triangle setup with the top-left fill rule, binning
+// into screen tiles, and block coverage (homogeneous clipping: clip.h). Every kernel here is the
 // plain scalar reference over a batch; SIMD versions replace the insides, not the interfaces.
 #pragma once
+
+#include "engine/raster/clip.h"
 
 #include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
@@ -19,39 +21,9 @@ inline constexpr int kSubpixelOne = 1 << kSubpixelBits;
 inline constexpr int kTileSize = 64;                    // pixels per tile side (binning unit)
 inline constexpr int kBlockSize = 8;                    // pixels per block side (coverage mask unit)
 inline constexpr int kBlocksPerTile = kTileSize / kBlockSize;
-// Largest image side. With the guard band below, fixed-point vertices stay within 2^23 and
+// Largest image side. With the guard band (clip.h), fixed-point vertices stay within 2^23 and
 // edge-function products within 2^47: int64 is exact.
 inline constexpr int kMaxImageSide = 8192;
-// Guard band: vertices are clipped to this many pixels around the viewport centre, so huge
-// triangles neither overflow fixed point nor get lost.
-inline constexpr float kGuardBandPixels = 16384.0f;
-
-// Largest |x| or |y| of a triangle's clip-space vertices, relative to its largest |w|, that
-// clipping handles exactly (to 1/256 px): past it, interpolation in double between vertices that
-// far apart cannot place the clipped vertices accurately, so such triangles are refused and
-// counted (FrameCounters::triangles_out_of_range) rather than drawn wrong.
-inline constexpr double kMaxClipRatio = 4398046511104.0;  // 2^42
-
-// A vertex after clipping: clip-space position, and its barycentric weights with respect to
-// the source triangle's three vertices (identity for unclipped vertices), so attributes are
-// interpolated from the source vertices whatever clipping did.
-struct ClipVertex {
-    glm::vec4 clip;
-    glm::vec3 source_bary;
-};
-
-// Sutherland-Hodgman clipping of one triangle against the near and far planes and the guard
-// band, in homogeneous clip space (GL convention: -w <= z <= w). Writes a convex polygon of up
-// to kMaxClipVertices vertices and returns its vertex count (0 when nothing is left).
-inline constexpr int kMaxClipVertices = 9;
-int clip_triangle(const std::array<glm::vec4, 3>& clip, float guard_x, float guard_y,
-                  std::array<ClipVertex, kMaxClipVertices>& out);
-
-// True when the triangle needs clipping (a vertex outside near/far or the guard band).
-bool needs_clipping(const std::array<glm::vec4, 3>& clip, float guard_x, float guard_y);
-
-// True when all three vertices lie outside one frustum plane (trivially invisible).
-bool outside_frustum(const std::array<glm::vec4, 3>& clip);
 
 // A triangle ready to rasterize: fixed-point edge functions, screen bounds, and the planes used
 // to interpolate depth and perspective-correct barycentrics.

@@ -182,7 +182,12 @@ TEST_CASE("clipping keeps triangles crossing the near plane and huge ones", "[ra
     std::array<glm::vec4, 3> clip = {glm::vec4(-0.5f, -0.5f, 0.5f, 1.0f), glm::vec4(0.5f, -0.5f, -3.0f, -1.0f),
                                      glm::vec4(1e6f, 0.5f, 0.5f, 1.0f)};
     const float guard = 8.0f;
-    REQUIRE(wc::needs_clipping(clip, guard, guard));
+    auto outcode = [&](const glm::vec4& c) { return wc::clip_outcode(c, guard, guard); };
+    REQUIRE(outcode(clip[0]) == 0);
+    REQUIRE(outcode(clip[1]) & wc::kOutNear);
+    REQUIRE(outcode(clip[2]) == (wc::kOutRight | wc::kOutGuard));
+    REQUIRE(wc::needs_clipping(outcode(clip[0]), outcode(clip[1]), outcode(clip[2])));
+    REQUIRE_FALSE(wc::outside_one_plane(outcode(clip[0]), outcode(clip[1]), outcode(clip[2])));
     std::array<ClipVertex, wc::kMaxClipVertices> poly;
     int n = wc::clip_triangle(clip, guard, guard, poly);
     REQUIRE(n >= 3);
@@ -200,8 +205,31 @@ TEST_CASE("clipping keeps triangles crossing the near plane and huge ones", "[ra
     }
     // Entirely behind the near plane: nothing left.
     std::array<glm::vec4, 3> behind = {glm::vec4(0, 0, -2, -1), glm::vec4(1, 0, -2, -1), glm::vec4(0, 1, -2, -1)};
-    REQUIRE(wc::outside_frustum(behind));
+    REQUIRE(wc::outside_one_plane(outcode(behind[0]), outcode(behind[1]), outcode(behind[2])));
     REQUIRE(wc::clip_triangle(behind, guard, guard, poly) == 0);
+}
+
+TEST_CASE("the vertex outcode: a bit per frustum plane crossed, the guard band, planes inclusive", "[raster][clip]") {
+    const float guard = 4.0f;
+    // On every plane at once (|x|, |y|, |z| = w): inside, nothing to clip.
+    REQUIRE(wc::clip_outcode(glm::vec4(2, -2, 2, 2), guard, guard) == 0);
+    REQUIRE(wc::clip_outcode(glm::vec4(-2, 2, -2, 2), guard, guard) == 0);
+    REQUIRE(wc::clip_outcode(glm::vec4(2.5f, 0, 0, 2), guard, guard) == wc::kOutRight);
+    REQUIRE(wc::clip_outcode(glm::vec4(0, -2.5f, 0, 2), guard, guard) == wc::kOutBottom);
+    REQUIRE(wc::clip_outcode(glm::vec4(0, 0, 2.5f, 2), guard, guard) == wc::kOutFar);
+    // Outside the screen but inside the guard band (guard x w = 8): no clipping needed.
+    const uint16_t left = wc::clip_outcode(glm::vec4(-8, 0, 0, 2), guard, guard);
+    REQUIRE(left == wc::kOutLeft);
+    REQUIRE(wc::clip_outcode(glm::vec4(-8.5f, 0, 0, 2), guard, guard) == (wc::kOutLeft | wc::kOutGuard));
+    REQUIRE(wc::clip_outcode(glm::vec4(0, 9, 0, 2), guard, guard) == (wc::kOutTop | wc::kOutGuard));
+    // NaN fails every comparison but the guard band's, so it is clipped, never trusted.
+    REQUIRE(wc::clip_outcode(glm::vec4(NAN, 0, 0, 1), guard, guard) & wc::kOutGuard);
+    // Triangles: culled only when all three share a plane, clipped when one needs it.
+    const uint16_t right = wc::kOutRight, top_right = wc::kOutRight | wc::kOutTop;
+    REQUIRE(wc::outside_one_plane(right, top_right, right));
+    REQUIRE_FALSE(wc::outside_one_plane(left, right, right));
+    REQUIRE_FALSE(wc::needs_clipping(left, right, top_right));
+    REQUIRE(wc::needs_clipping(0, 0, wc::kOutNear));
 }
 
 TEST_CASE("perspective-correct barycentrics recover the source attributes", "[raster][interpolation]") {

@@ -1,0 +1,186 @@
+// The front end: the vertex stage (per instance, in parallel), triangle setup and binning (per
+// chunk of source triangles, in parallel) and the merge of the chunks' bins in chunk order
+// (README "Pipeline": vertex, clip/setup, bin).
+#include "engine/pipeline/renderer_impl.h"
+
+#include "engine/raster/clip.h"
+
+#include <glm/mat3x3.hpp>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+
+namespace wc {
+
+using pipeline_detail::BinnedTriangle;
+
+namespace {
+
+// A NaN or Inf anywhere the shading reads of a vertex (clip position, normal, uv, object
+// position). One sum answers for the common all-finite case; the element test only when it
+// is not finite (an overflow of finite terms must not drop the vertex).
+bool vertex_finite(const glm::vec4& c, const glm::vec3& n, const glm::vec2& uv, const glm::vec3& p) {
+    const float sum = (c.x + c.y + c.z + c.w) + (n.x + n.y + n.z) + (uv.x + uv.y) + (p.x + p.y + p.z);
+    return std::isfinite(sum) ||
+           (std::isfinite(c.x) && std::isfinite(c.y) && std::isfinite(c.z) && std::isfinite(c.w) &&
+            std::isfinite(n.x) && std::isfinite(n.y) && std::isfinite(n.z) && std::isfinite(uv.x) &&
+            std::isfinite(uv.y) && std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z));
+}
+
+// Enters a set-up triangle in the bins of the tiles its bounds touch.
+inline void bin_triangle(pipeline_detail::Chunk& chunk, BinnedTriangle& bt, uint32_t instance, uint32_t mesh_triangle,
+                         int tiles_x) {
+    bt.instance = instance;
+    bt.mesh_triangle = mesh_triangle;
+    const uint32_t index = uint32_t(&bt - chunk.triangles.data());
+    ++chunk.counters.triangles_setup;
+    const int tx0 = bt.setup.min_x / kTileSize, tx1 = bt.setup.max_x / kTileSize;
+    const int ty0 = bt.setup.min_y / kTileSize, ty1 = bt.setup.max_y / kTileSize;
+    for (int ty = ty0; ty <= ty1; ++ty)
+        for (int tx = tx0; tx <= tx1; ++tx) chunk.bins.emplace_back(uint32_t(ty * tiles_x + tx), index);
+}
+
+}  // namespace
+
+void Renderer::Impl::vertex_stage() {
+    tbb::parallel_for(size_t(0), scene.instances.size(), [&](size_t i) {
+        const Mesh& mesh = scene.meshes[scene.instances[i].mesh];
+        InstanceVertices& out = vertices[i];
+        const size_t n = mesh.positions.size();
+        out.clip.resize(n);
+        out.gather.resize(n);
+        out.screen.resize(n);
+        out.outcode.resize(n);
+        // What the tile stage asks per triangle, looked up once per instance and frame.
+        const Material& material = scene.materials[mesh.material];
+        out.has_static = settings.static_per_vertex && material.wet;
+        out.indices = mesh.indices.data();
+        out.material = mesh.material;
+        out.probe = probe_of(uint32_t(i), mesh.material);
+        out.derivatives = material.base_color.texture >= 0 || (settings.quality.mask_filter && material.wet);
+        out.needs_uv = material.base_color.texture >= 0 || material.wet;
+        out.needs_position = material.wet;
+        tbb::parallel_for(tbb::blocked_range<size_t>(0, n, 4096), [&](const tbb::blocked_range<size_t>& r) {
+            transform_vertices(i, r.begin(), r.end());
+        });
+    });
+}
+
+// Object -> world -> clip for vertices [begin, end) of one instance: the gather record, the
+// outcode (clip.h) and, where no clipping is needed, the projected screen vertex.
+void Renderer::Impl::transform_vertices(size_t instance, size_t begin, size_t end) {
+    const Instance& inst = scene.instances[instance];
+    const Mesh& mesh = scene.meshes[inst.mesh];
+    const Material& material = scene.materials[mesh.material];
+    InstanceVertices& out = vertices[instance];
+    const bool posed = !mesh.posed_positions.empty();
+    const glm::mat4 world = posed ? glm::mat4(1.0f) : inst.world;
+    const glm::mat3 world_normal_matrix = glm::mat3(normal_matrix(world));
+    const std::vector<glm::vec3>& pos = posed ? mesh.posed_positions : mesh.positions;
+    const std::vector<glm::vec3>& nrm = posed ? mesh.posed_normals : mesh.normals;
+    for (size_t k = begin; k < end; ++k) {
+        const glm::vec4 wp = world * glm::vec4(pos[k], 1.0f);
+        const glm::vec4 c = view_proj * wp;
+        out.clip[k] = c;
+        GatherVertex& gv = out.gather[k];
+        const glm::vec3 wn = world_normal_matrix * nrm[k];
+        const glm::vec3& p = mesh.positions[k];
+        gv.u = mesh.uvs[k].x, gv.v = mesh.uvs[k].y;
+        for (int e = 0; e < 3; ++e) gv.p[e] = p[e], gv.n[e] = wn[e], gv.wp[e] = wp[e];
+        // Object-space p, as the per-pixel term reads it (spec "Inputs").
+        gv.st = out.has_static ? static_term(material.wet_params, p) : 0.0f;
+        // A non-finite vertex drops its triangles; they are counted, and the rest of the frame renders.
+        if (!vertex_finite(c, wn, mesh.uvs[k], p)) {
+            out.outcode[k] = kOutNonFinite;
+            continue;
+        }
+        uint16_t code = clip_outcode(c, guard_x, guard_y);
+        if (!(code & kClipBits) && !project_vertex(c, settings.width, settings.height, out.screen[k]))
+            code |= kOutGuard;
+        out.outcode[k] = code;
+    }
+}
+
+void Renderer::Impl::triangle_stage(Chunk& chunk) {
+    chunk.triangles.clear();
+    chunk.bins.clear();
+    chunk.counters = FrameCounters{};
+    FrameCounters& cnt = chunk.counters;
+    const int width = settings.width, height = settings.height;
+    uint32_t instance = uint32_t(std::upper_bound(instance_first_triangle.begin(), instance_first_triangle.end(),
+                                                  chunk.first_triangle) -
+                                 instance_first_triangle.begin()) -
+                        1;
+    for (uint32_t g = chunk.first_triangle; g < chunk.first_triangle + chunk.triangle_count; ++g) {
+        while (g >= instance_first_triangle[instance + 1]) ++instance;
+        const Mesh& mesh = scene.meshes[scene.instances[instance].mesh];
+        const Material& material = scene.materials[mesh.material];
+        const uint32_t t = g - instance_first_triangle[instance];
+        const InstanceVertices& iv = vertices[instance];
+        const uint32_t i0 = mesh.indices[3 * t], i1 = mesh.indices[3 * t + 1], i2 = mesh.indices[3 * t + 2];
+        ++cnt.triangles_in;
+        const uint16_t o0 = iv.outcode[i0], o1 = iv.outcode[i1], o2 = iv.outcode[i2];
+        if ((o0 | o1 | o2) & kOutNonFinite) {
+            ++cnt.triangles_nonfinite;
+            continue;
+        }
+        if (outside_one_plane(o0, o1, o2)) {
+            ++cnt.triangles_culled;
+            continue;
+        }
+        const CullMode cull = material.double_sided ? CullMode::None : CullMode::Back;
+        if (needs_clipping(o0, o1, o2)) {
+            clip_and_bin(chunk, {iv.clip[i0], iv.clip[i1], iv.clip[i2]}, cull, g, instance, t);
+            continue;
+        }
+        BinnedTriangle& bt = chunk.triangles.emplace_back();
+        if (setup_projected_triangle(iv.screen[i0], iv.screen[i1], iv.screen[i2], width, height, cull, g, bt.setup)) {
+            bin_triangle(chunk, bt, instance, t, tiles_x);
+        } else {
+            chunk.triangles.pop_back();
+            ++cnt.triangles_culled;
+        }
+    }
+    cnt.bin_entries = chunk.bins.size();
+}
+
+// A triangle crossing the near or far plane or the guard band: refused when clipping cannot
+// place it exactly (kMaxClipRatio), else clipped (Sutherland-Hodgman) and its fan set up.
+void Renderer::Impl::clip_and_bin(Chunk& chunk, const std::array<glm::vec4, 3>& clip, CullMode cull, uint32_t source,
+                                  uint32_t instance, uint32_t mesh_triangle) {
+    FrameCounters& cnt = chunk.counters;
+    if (!clip_in_range(clip)) {
+        ++cnt.triangles_out_of_range;
+        return;
+    }
+    ++cnt.triangles_clipped;
+    std::array<ClipVertex, kMaxClipVertices> poly;
+    const int count = clip_triangle(clip, guard_x, guard_y, poly);
+    bool any = false;
+    for (int i = 1; i + 1 < count; ++i) {
+        BinnedTriangle& bt = chunk.triangles.emplace_back();
+        if (setup_triangle(poly[0], poly[i], poly[i + 1], settings.width, settings.height, cull, source, bt.setup)) {
+            bin_triangle(chunk, bt, instance, mesh_triangle, tiles_x);
+            any = true;
+        } else {
+            chunk.triangles.pop_back();
+        }
+    }
+    if (!any) ++cnt.triangles_culled;
+}
+
+void Renderer::Impl::merge_bins() {
+    size_t tile_count = size_t(tiles_x) * tiles_y;
+    tile_offsets.assign(tile_count + 1, 0);
+    for (const Chunk& c : chunks)
+        for (const auto& [tile, index] : c.bins) ++tile_offsets[tile + 1];
+    for (size_t t = 0; t < tile_count; ++t) tile_offsets[t + 1] += tile_offsets[t];
+    tile_triangles.resize(tile_offsets.back());
+    tile_fill.assign(tile_offsets.begin(), tile_offsets.end() - 1);
+    for (const Chunk& c : chunks)  // chunk order, then triangle order: submission order per tile
+        for (const auto& [tile, index] : c.bins) tile_triangles[tile_fill[tile]++] = &c.triangles[index].setup;
+}
+
+}  // namespace wc

@@ -1,0 +1,138 @@
+// The tile stage, one tile per task: raster and depth into the tile's visibility buffer, the
+// gather of each visible triangle's pixels into per-material batches (shaded as they fill:
+// batch_shading.cpp), and the resolve of the tile's colours into the framebuffer (README
+// "Pipeline": raster, gather, resolve).
+#include "engine/pipeline/renderer_impl.h"
+
+#include <algorithm>
+
+namespace wc {
+
+using pipeline_detail::binned;
+using pipeline_detail::BinnedTriangle;
+using pipeline_detail::Clock;
+using pipeline_detail::ms_since;
+
+namespace {
+
+// The reference raster over a tile's bin list, with the signature of raster_triangles_simd.
+void raster_triangles_reference(const SetupTriangle* const* tris, uint32_t count, const TileRegion& tile,
+                                float* depth, uint32_t* ids, RasterCounts& counts) {
+    for (uint32_t k = 0; k < count; ++k) raster_triangle_reference(*tris[k], k, tile, depth, ids, counts);
+}
+
+}  // namespace
+
+void Renderer::Impl::tile_stage(int tile_index, Frame& frame) {
+    TileScratch& s = scratch.local();
+    const int tx = tile_index % tiles_x, ty = tile_index / tiles_x;
+    TileRegion region{tx * kTileSize, ty * kTileSize, 0, 0};
+    region.width = std::min(kTileSize, settings.width - region.x0);
+    region.height = std::min(kTileSize, settings.height - region.y0);
+    const uint32_t begin = tile_offsets[tile_index], count = tile_offsets[tile_index + 1] - begin;
+    const SetupTriangle* const* bin = tile_triangles.data() + begin;  // data(): the list may be empty
+    raster_tile(s, region, bin, count, frame);
+    gather_tile(s, region, bin, count, frame);
+    resolve_tile(s, region, frame);
+}
+
+// Visibility: depth (far plane) and triangle ids, then every binned triangle; marks the bin
+// entries that own a visible pixel.
+void Renderer::Impl::raster_tile(TileScratch& s, const TileRegion& region, const SetupTriangle* const* bin,
+                                 uint32_t count, Frame& frame) {
+    const auto start = Clock::now();
+    std::fill_n(s.depth, kTilePixels, 1.0f);
+    std::fill_n(s.ids, kTilePixels, kNoTriangle);
+    RasterCounts rc;
+    if (settings.profile) {
+        std::fill_n(s.block_triangles, kBlocksPerTile * kBlocksPerTile, 0u);
+        std::fill_n(s.block_covered, kBlocksPerTile * kBlocksPerTile, 0u);
+        rc.block_triangles = s.block_triangles;
+        rc.block_covered = s.block_covered;
+    }
+    tile->raster_triangles(bin, count, region, s.depth, s.ids, rc);
+    s.counters.tiles_touched += count > 0;
+    s.counters.blocks_touched += rc.blocks;
+    s.counters.covered_pixels += rc.covered;
+    s.seen.assign(count, 0);
+    for (int p = 0; p < kTilePixels; ++p)
+        if (s.ids[p] != kNoTriangle) s.seen[s.ids[p]] = 1;
+    const double raster_ms = ms_since(start);
+    s.raster_ms += raster_ms;
+    if (settings.profile) profile_tile_raster(s, region, raster_ms, frame);
+}
+
+// Gathers the visible pixels of each triangle that owns some, batched per material (and probe).
+void Renderer::Impl::gather_tile(TileScratch& s, const TileRegion& region, const SetupTriangle* const* bin,
+                                 uint32_t count, Frame& frame) {
+    GatherCounts gc;
+    if (settings.profile) {
+        std::fill_n(s.block_helpers, kBlocksPerTile * kBlocksPerTile, 0u);
+        gc.block_helpers = s.block_helpers;
+    }
+    const auto start = Clock::now();
+    const double flushed_before = s.shade_ms + s.write_ms;
+    s.batch->count = 0;
+    s.batch_material = -1;
+    s.batch_probe = -1;
+    (this->*tile->gather_visible)(s, region, bin, count, gc, frame);
+    flush_batch(s, region, frame);
+    // Flushes inside the loop are shading and writing time, timed there.
+    const double gather_ms = ms_since(start) - (s.shade_ms + s.write_ms - flushed_before);
+    s.gather_ms += gather_ms;
+    s.counters.helper_pixels += gc.helpers;
+    if (settings.profile) profile_tile_gather(s, region, gather_ms, frame);
+}
+
+// The gather loop over a tile's bin list with one gather kernel (TileKernels::gather_visible):
+// a batch is shaded when the material or probe changes or the next triangle may not fit.
+template <auto Gather>
+void Renderer::Impl::gather_visible(TileScratch& s, const TileRegion& region, const SetupTriangle* const* bin,
+                                    uint32_t count, GatherCounts& gc, Frame& frame) {
+    GatherBatch& batch = *s.batch;
+    for (uint32_t k = 0; k < count; ++k) {
+        if (!s.seen[k]) continue;
+        const BinnedTriangle& bt = binned(bin[k]);
+        const InstanceVertices& iv = vertices[bt.instance];
+        if (iv.material != s.batch_material || iv.probe != s.batch_probe ||
+            batch.count + bounds_pixels_in_tile(bt.setup, region) > GatherBatch::kCapacity) {
+            flush_batch(s, region, frame);
+            s.batch_material = iv.material;
+            s.batch_probe = iv.probe;
+        }
+        GatherTriangle g;
+        g.setup = &bt.setup;
+        const uint32_t* idx = iv.indices + 3 * size_t(bt.mesh_triangle);
+        for (int v = 0; v < 3; ++v) g.vertex[v] = &iv.gather[idx[v]];
+        g.normal_sign = bt.setup.back_facing ? -1.0f : 1.0f;  // glTF: back faces use -n
+        g.camera[0] = camera_position.x, g.camera[1] = camera_position.y, g.camera[2] = camera_position.z;
+        g.has_static = iv.has_static;
+        g.derivatives = iv.derivatives;
+        g.needs_uv = iv.needs_uv;
+        g.needs_position = iv.needs_position;
+        Gather(g, k, region, s.ids, batch, gc);
+    }
+}
+
+// The tile's colours into the framebuffer, and where nothing was drawn the flat ambient colour:
+// one pass over the tile's rows.
+void Renderer::Impl::resolve_tile(TileScratch& s, const TileRegion& region, Frame& frame) {
+    const auto start = Clock::now();
+    const float background[3] = {lighting.ambient_radiance.r, lighting.ambient_radiance.g,
+                                 lighting.ambient_radiance.b};
+    tile->resolve_tile(region, s.ids, s.color_r, s.color_g, s.color_b, background, frame.rgb.data(), settings.width);
+    s.counters.framebuffer_bytes += uint64_t(region.width) * region.height * 3 * sizeof(float);
+    const double resolve_ms = ms_since(start);
+    s.write_ms += resolve_ms;
+    if (settings.profile) spread_over_tile(region, resolve_ms, frame);
+}
+
+const Renderer::Impl::TileKernels& Renderer::Impl::tile_kernels(KernelPath path) {
+    static const TileKernels simd{raster_triangles_simd, &Impl::gather_visible<gather_triangle_simd>,
+                                  resolve_tile_simd};
+    static const TileKernels reference{raster_triangles_reference, &Impl::gather_visible<gather_triangle_reference>,
+                                       resolve_tile_reference};
+    return path == KernelPath::Simd ? simd : reference;
+}
+
+}  // namespace wc
