@@ -56,7 +56,8 @@ void ProbeBatch(const ProbeView& probe, const Chain& chain, const ProbeInputs& i
 
 #else
 
-// V3, Dot3, Scale, Select and Normalize: material/simd_vec3-inl.h.
+// Dot3, Scale3, Select3 and Normalize: material/simd_vec3-inl.h. A 3-vector of lanes is
+// three VF variables (SVE's sizeless vectors can be neither members nor array elements).
 using DI = hn::RebindToSigned<DF>;
 using VI = hn::Vec<DI>;
 
@@ -77,29 +78,30 @@ HWY_INLINE VF ClampSt(DF df, VF s) {
 }
 
 // probe.cpp's cube_face_st (OpenGL's table): face (as int lanes), s, t.
-HWY_INLINE void FaceSt(DF df, const V3& d, VI& face, VF& s, VF& t) {
+HWY_INLINE void FaceSt(DF df, VF dx, VF dy, VF dz, VI& face, VF& s, VF& t) {
     const DI di;
     const VF zero = hn::Zero(df), one = hn::Set(df, 1.0f), half = hn::Set(df, 0.5f);
-    const VF ax = hn::Abs(d.x), ay = hn::Abs(d.y), az = hn::Abs(d.z);
+    const VF ax = hn::Abs(dx), ay = hn::Abs(dy), az = hn::Abs(dz);
     const MF sel_x = hn::And(hn::Ge(ax, ay), hn::Ge(ax, az));
     const MF sel_y = hn::AndNot(sel_x, hn::Ge(ay, az));
-    const MF pos_x = hn::Ge(d.x, zero), pos_y = hn::Ge(d.y, zero), pos_z = hn::Ge(d.z, zero);
+    const MF pos_x = hn::Ge(dx, zero), pos_y = hn::Ge(dy, zero), pos_z = hn::Ge(dz, zero);
     const VF face_x = hn::IfThenElse(pos_x, zero, one);
     const VF face_y = hn::IfThenElse(pos_y, hn::Set(df, 2.0f), hn::Set(df, 3.0f));
     const VF face_z = hn::IfThenElse(pos_z, hn::Set(df, 4.0f), hn::Set(df, 5.0f));
     face = hn::ConvertTo(di, hn::IfThenElse(sel_x, face_x, hn::IfThenElse(sel_y, face_y, face_z)));
     const VF ma = hn::IfThenElse(sel_x, ax, hn::IfThenElse(sel_y, ay, az));
-    const VF sc = hn::IfThenElse(sel_x, hn::IfThenElse(pos_x, hn::Neg(d.z), d.z),
-                                 hn::IfThenElse(sel_y, d.x, hn::IfThenElse(pos_z, d.x, hn::Neg(d.x))));
-    const VF tc = hn::IfThenElse(sel_x, hn::Neg(d.y),
-                                 hn::IfThenElse(sel_y, hn::IfThenElse(pos_y, d.z, hn::Neg(d.z)), hn::Neg(d.y)));
+    const VF sc = hn::IfThenElse(sel_x, hn::IfThenElse(pos_x, hn::Neg(dz), dz),
+                                 hn::IfThenElse(sel_y, dx, hn::IfThenElse(pos_z, dx, hn::Neg(dx))));
+    const VF tc = hn::IfThenElse(sel_x, hn::Neg(dy),
+                                 hn::IfThenElse(sel_y, hn::IfThenElse(pos_y, dz, hn::Neg(dz)), hn::Neg(dy)));
     s = ClampSt(df, hn::Mul(hn::Add(hn::Div(sc, ma), one), half));
     t = ClampSt(df, hn::Mul(hn::Add(hn::Div(tc, ma), one), half));
 }
 
 // probe.cpp's bilinear on each lane's own level: coordinates in lanes, the 4 x 3 texel
 // values by per-lane loads (zeros where the level is not usable), the blend in lanes.
-HWY_INLINE V3 Bilinear(DF df, const Chain& chain, VI level, VI face, VF s, VF t) {
+HWY_INLINE void Bilinear(DF df, const Chain& chain, VI level, VI face, VF s, VF t, VF& out_x, VF& out_y,
+                         VF& out_z) {
     const DI di;
     const size_t N = hn::Lanes(df);
     HWY_ALIGN int32_t lev[kMaxLanes];
@@ -136,58 +138,66 @@ HWY_INLINE V3 Bilinear(DF df, const Chain& chain, VI level, VI face, VF s, VF t)
         }
     }
     const VF gx = hn::Sub(one, fx), gy = hn::Sub(one, fy);
-    VF out[3];
-    for (int c = 0; c < 3; ++c) {
+    const auto blend = [&](int c) {
         const VF top = hn::Add(hn::Mul(hn::Load(df, tex[0][c]), gx), hn::Mul(hn::Load(df, tex[1][c]), fx));
         const VF bottom = hn::Add(hn::Mul(hn::Load(df, tex[2][c]), gx), hn::Mul(hn::Load(df, tex[3][c]), fx));
-        out[c] = hn::Add(hn::Mul(top, gy), hn::Mul(bottom, fy));
-    }
-    return {out[0], out[1], out[2]};
+        return hn::Add(hn::Mul(top, gy), hn::Mul(bottom, fy));
+    };
+    out_x = blend(0);
+    out_y = blend(1);
+    out_z = blend(2);
 }
 
 // probe.cpp's sample_cube_lod: c0 where the fraction is 0, else c0 (1 - f) + c1 f.
-HWY_INLINE V3 SampleLod(DF df, const Chain& chain, const V3& dir, VF lod) {
+HWY_INLINE void SampleLod(DF df, const Chain& chain, VF dx, VF dy, VF dz, VF lod, VF& out_x, VF& out_y,
+                          VF& out_z) {
     const DI di;
     VI face;
     VF s, t;
-    FaceSt(df, dir, face, s, t);
+    FaceSt(df, dx, dy, dz, face, s, t);
     const VF l = Clamp(lod, hn::Zero(df), hn::Set(df, float(chain.levels - 1)));
     const VF l0 = hn::Floor(l);
     const VF f = hn::Sub(l, l0);
     const VI i0 = hn::ConvertTo(di, l0);
     const VI i1 = hn::Min(hn::Add(i0, hn::Set(di, 1)), hn::Set(di, chain.levels - 1));
-    const V3 c0 = Bilinear(df, chain, i0, face, s, t);
+    VF c0x, c0y, c0z;
+    Bilinear(df, chain, i0, face, s, t, c0x, c0y, c0z);
     const MF exact = hn::Eq(f, hn::Zero(df));
-    if (hn::AllTrue(df, exact)) return c0;
-    const V3 c1 = Bilinear(df, chain, i1, face, s, t);
+    if (hn::AllTrue(df, exact)) {
+        out_x = c0x, out_y = c0y, out_z = c0z;
+        return;
+    }
+    VF c1x, c1y, c1z;
+    Bilinear(df, chain, i1, face, s, t, c1x, c1y, c1z);
     const VF g = hn::Sub(hn::Set(df, 1.0f), f);
-    const V3 blend = {hn::Add(hn::Mul(c0.x, g), hn::Mul(c1.x, f)), hn::Add(hn::Mul(c0.y, g), hn::Mul(c1.y, f)),
-                      hn::Add(hn::Mul(c0.z, g), hn::Mul(c1.z, f))};
-    return Select(exact, c0, blend);
+    const VF bx = hn::Add(hn::Mul(c0x, g), hn::Mul(c1x, f)), by = hn::Add(hn::Mul(c0y, g), hn::Mul(c1y, f)),
+             bz = hn::Add(hn::Mul(c0z, g), hn::Mul(c1z, f));
+    Select3(exact, c0x, c0y, c0z, bx, by, bz, out_x, out_y, out_z);
 }
 
-// probe.cpp's box_corrected_direction, for lanes (parallax on and a box with volume).
-HWY_INLINE V3 BoxCorrect(DF df, const ProbeBox& box, const V3& p, const V3& r) {
+// probe.cpp's box_corrected_direction, for lanes (parallax on and a box with volume): the
+// direction (rx, ry, rz) from the point (px, py, pz), corrected in place.
+HWY_INLINE void BoxCorrect(DF df, const ProbeBox& box, VF px, VF py, VF pz, VF& rx, VF& ry, VF& rz) {
     const VF zero = hn::Zero(df), inf = hn::Set(df, HUGE_VALF);
-    const V3 lo = {hn::Set(df, box.box_min.x), hn::Set(df, box.box_min.y), hn::Set(df, box.box_min.z)};
-    const V3 hi = {hn::Set(df, box.box_max.x), hn::Set(df, box.box_max.y), hn::Set(df, box.box_max.z)};
-    const MF inside = hn::And(hn::And(hn::And(hn::Ge(p.x, lo.x), hn::Le(p.x, hi.x)), hn::And(hn::Ge(p.y, lo.y), hn::Le(p.y, hi.y))),
-                              hn::And(hn::Ge(p.z, lo.z), hn::Le(p.z, hi.z)));
+    const VF lo_x = hn::Set(df, box.box_min.x), lo_y = hn::Set(df, box.box_min.y), lo_z = hn::Set(df, box.box_min.z);
+    const VF hi_x = hn::Set(df, box.box_max.x), hi_y = hn::Set(df, box.box_max.y), hi_z = hn::Set(df, box.box_max.z);
+    const MF inside = hn::And(hn::And(hn::And(hn::Ge(px, lo_x), hn::Le(px, hi_x)), hn::And(hn::Ge(py, lo_y), hn::Le(py, hi_y))),
+                              hn::And(hn::Ge(pz, lo_z), hn::Le(pz, hi_z)));
     const auto axis = [&](VF pc, VF rc, VF loc, VF hic) {
         const MF up = hn::Gt(rc, zero);
         const VF q = hn::Div(hn::IfThenElse(up, hn::Sub(hic, pc), hn::Sub(loc, pc)), rc);
         return hn::IfThenElse(hn::Or(up, hn::Lt(rc, zero)), q, inf);
     };
-    const VF tx = axis(p.x, r.x, lo.x, hi.x), ty = axis(p.y, r.y, lo.y, hi.y), tz = axis(p.z, r.z, lo.z, hi.z);
+    const VF tx = axis(px, rx, lo_x, hi_x), ty = axis(py, ry, lo_y, hi_y), tz = axis(pz, rz, lo_z, hi_z);
     VF t = hn::IfThenElse(hn::Lt(tx, ty), tx, ty);
     t = hn::IfThenElse(hn::Lt(t, tz), t, tz);
-    const V3 d = {hn::Sub(hn::Add(p.x, hn::Mul(r.x, t)), hn::Set(df, box.position.x)),
-                  hn::Sub(hn::Add(p.y, hn::Mul(r.y, t)), hn::Set(df, box.position.y)),
-                  hn::Sub(hn::Add(p.z, hn::Mul(r.z, t)), hn::Set(df, box.position.z))};
-    const VF length2 = Dot3(d, d);
+    VF dx = hn::Sub(hn::Add(px, hn::Mul(rx, t)), hn::Set(df, box.position.x));
+    VF dy = hn::Sub(hn::Add(py, hn::Mul(ry, t)), hn::Set(df, box.position.y));
+    VF dz = hn::Sub(hn::Add(pz, hn::Mul(rz, t)), hn::Set(df, box.position.z));
+    const VF length2 = Dot3(dx, dy, dz, dx, dy, dz);
     const MF ok = hn::And(hn::Gt(length2, hn::Set(df, 1.0e-30f)), hn::Le(length2, hn::Set(df, FLT_MAX)));
-    const V3 unit = Scale(d, hn::Div(hn::Set(df, 1.0f), hn::Sqrt(length2)));
-    return Select(hn::And(inside, ok), unit, r);
+    Scale3(dx, dy, dz, hn::Div(hn::Set(df, 1.0f), hn::Sqrt(length2)));
+    Select3(hn::And(inside, ok), dx, dy, dz, rx, ry, rz, rx, ry, rz);
 }
 
 // probe.cpp's env_brdf_split_sum with a usable table: coordinates in lanes, entries by gathers.
@@ -255,51 +265,67 @@ struct Streams {
     const float* acc[3];
 };
 
-// One vector of points at offset k: probe.cpp's probe_lighting_batch_reference loop body.
-HWY_INLINE V3 ProbeVector(DF df, const Job& job, const Streams& s, size_t k) {
+// One vector of points at offset k: probe.cpp's probe_lighting_batch_reference loop body,
+// the accumulators plus this pass's light (out).
+HWY_INLINE void ProbeVector(DF df, const Job& job, const Streams& s, size_t k, VF& out_x, VF& out_y, VF& out_z) {
     const auto load = [&](int i) { return hn::LoadU(df, s.in[i] + k); };
-    MF has_n, has_v;
-    const V3 n_unit = Normalize(df, {load(3), load(4), load(5)}, has_n);
-    const V3 v_unit = Normalize(df, {load(6), load(7), load(8)}, has_v);
-    const V3 up = {hn::Zero(df), hn::Zero(df), hn::Set(df, 1.0f)};
-    const V3 n = Select(has_n, n_unit, Select(has_v, v_unit, up));
-    const V3 v = Select(has_v, v_unit, Select(has_n, n_unit, up));
-    const VF n_dot_v_raw = Dot3(n, v);
+    VF ux = load(3), uy = load(4), uz = load(5);
+    VF wx = load(6), wy = load(7), wz = load(8);
+    const MF has_n = Normalize(df, ux, uy, uz);  // (ux, uy, uz): the unit normal where has_n
+    const MF has_v = Normalize(df, wx, wy, wz);  // (wx, wy, wz): the unit view where has_v
+    // Both unusable: n = v = +z; one unusable: it takes the other.
+    const VF zero = hn::Zero(df), one = hn::Set(df, 1.0f);
+    VF nx, ny, nz, vx, vy, vz;
+    Select3(has_v, wx, wy, wz, zero, zero, one, nx, ny, nz);
+    Select3(has_n, ux, uy, uz, nx, ny, nz, nx, ny, nz);
+    Select3(has_n, ux, uy, uz, zero, zero, one, vx, vy, vz);
+    Select3(has_v, wx, wy, wz, vx, vy, vz, vx, vy, vz);
+    const VF n_dot_v_raw = Dot3(nx, ny, nz, vx, vy, vz);
     const VF min_nv = hn::Set(df, kMinNdotV);
     const VF n_dot_v = hn::IfThenElse(hn::Gt(n_dot_v_raw, min_nv), n_dot_v_raw, min_nv);
-    V3 acc = {hn::LoadU(df, s.acc[0] + k), hn::LoadU(df, s.acc[1] + k), hn::LoadU(df, s.acc[2] + k)};
-    const V3 color = {load(9), load(10), load(11)};
+    VF acc_x = hn::LoadU(df, s.acc[0] + k), acc_y = hn::LoadU(df, s.acc[1] + k), acc_z = hn::LoadU(df, s.acc[2] + k);
     if (const SH9* sh = job.probe->irradiance) {
         // probe.cpp's sh9_irradiance: the basis polynomials, then the coefficients in order.
         const float* kw = probe_detail::kShIrradiance;
         const VF k1 = hn::Set(df, kw[1]), k2 = hn::Set(df, kw[2]);
-        const VF b[9] = {hn::Set(df, kw[0]),
-                         hn::Mul(k1, n.y),
-                         hn::Mul(k1, n.z),
-                         hn::Mul(k1, n.x),
-                         hn::Mul(k2, hn::Mul(n.x, n.y)),
-                         hn::Mul(k2, hn::Mul(n.y, n.z)),
-                         hn::Mul(hn::Set(df, kw[3]), hn::Sub(hn::Mul(hn::Set(df, 3.0f), hn::Mul(n.z, n.z)), hn::Set(df, 1.0f))),
-                         hn::Mul(k2, hn::Mul(n.x, n.z)),
-                         hn::Mul(hn::Set(df, kw[4]), hn::Sub(hn::Mul(n.x, n.x), hn::Mul(n.y, n.y)))};
+        const VF b0 = hn::Set(df, kw[0]);
+        const VF b1 = hn::Mul(k1, ny);
+        const VF b2 = hn::Mul(k1, nz);
+        const VF b3 = hn::Mul(k1, nx);
+        const VF b4 = hn::Mul(k2, hn::Mul(nx, ny));
+        const VF b5 = hn::Mul(k2, hn::Mul(ny, nz));
+        const VF b6 = hn::Mul(hn::Set(df, kw[3]), hn::Sub(hn::Mul(hn::Set(df, 3.0f), hn::Mul(nz, nz)), one));
+        const VF b7 = hn::Mul(k2, hn::Mul(nx, nz));
+        const VF b8 = hn::Mul(hn::Set(df, kw[4]), hn::Sub(hn::Mul(nx, nx), hn::Mul(ny, ny)));
         const VF kd = hn::Set(df, job.k_d), pi = hn::Set(df, kPi);
         const auto channel = [&](int c, VF a, VF col) {
-            VF e = hn::Mul(hn::Set(df, sh->c[0][c]), b[0]);
-            for (int i = 1; i < 9; ++i) e = hn::Add(e, hn::Mul(hn::Set(df, sh->c[size_t(i)][c]), b[i]));
-            e = hn::IfThenElse(hn::Gt(e, hn::Zero(df)), e, hn::Zero(df));
+            const auto term = [&](int i, VF basis) { return hn::Mul(hn::Set(df, sh->c[size_t(i)][c]), basis); };
+            VF e = term(0, b0);
+            e = hn::Add(e, term(1, b1));
+            e = hn::Add(e, term(2, b2));
+            e = hn::Add(e, term(3, b3));
+            e = hn::Add(e, term(4, b4));
+            e = hn::Add(e, term(5, b5));
+            e = hn::Add(e, term(6, b6));
+            e = hn::Add(e, term(7, b7));
+            e = hn::Add(e, term(8, b8));
+            e = hn::IfThenElse(hn::Gt(e, zero), e, zero);
             return hn::Add(a, hn::Div(hn::Mul(hn::Mul(kd, col), e), pi));
         };
-        acc = {channel(0, acc.x, color.x), channel(1, acc.y, color.y), channel(2, acc.z, color.z)};
+        acc_x = channel(0, acc_x, load(9));
+        acc_y = channel(1, acc_y, load(10));
+        acc_z = channel(2, acc_z, load(11));
     }
     if (job.chain->levels > 0) {
         const VF two_nv = hn::Mul(hn::Set(df, 2.0f), n_dot_v_raw);
-        const V3 refl = {hn::Sub(hn::Mul(two_nv, n.x), v.x), hn::Sub(hn::Mul(two_nv, n.y), v.y),
-                         hn::Sub(hn::Mul(two_nv, n.z), v.z)};
-        const V3 dir = job.box ? BoxCorrect(df, job.probe->box, {load(0), load(1), load(2)}, refl) : refl;
-        const VF roughness = Clamp(load(12), hn::Zero(df), hn::Set(df, 1.0f));
+        VF dx = hn::Sub(hn::Mul(two_nv, nx), vx), dy = hn::Sub(hn::Mul(two_nv, ny), vy),
+           dz = hn::Sub(hn::Mul(two_nv, nz), vz);  // the reflection
+        if (job.box) BoxCorrect(df, job.probe->box, load(0), load(1), load(2), dx, dy, dz);
+        const VF roughness = Clamp(load(12), zero, one);
         // lod_for_roughness: its clamp again (a no-op here), then R (levels - 1).
-        const VF lod = job.chain->levels > 1 ? hn::Mul(roughness, hn::Set(df, float(job.chain->levels - 1))) : hn::Zero(df);
-        const V3 l = SampleLod(df, *job.chain, dir, lod);
+        const VF lod = job.chain->levels > 1 ? hn::Mul(roughness, hn::Set(df, float(job.chain->levels - 1))) : zero;
+        VF lx, ly, lz;
+        SampleLod(df, *job.chain, dx, dy, dz, lod, lx, ly, lz);
         VF scale, bias;
         if (job.lut)
             SplitSum(df, *job.lut, n_dot_v, roughness, scale, bias);
@@ -308,10 +334,11 @@ HWY_INLINE V3 ProbeVector(DF df, const Job& job, const Streams& s, size_t k) {
         const VF f0 = hn::Mul(hn::Set(df, 0.08f), load(13));  // UE4 convention (spec 2.3)
         const VF env = hn::Add(hn::Mul(f0, scale), bias);
         const VF ks_env = hn::Mul(hn::Set(df, job.k_s), env);
-        acc = {hn::Add(acc.x, hn::Mul(l.x, ks_env)), hn::Add(acc.y, hn::Mul(l.y, ks_env)),
-               hn::Add(acc.z, hn::Mul(l.z, ks_env))};
+        acc_x = hn::Add(acc_x, hn::Mul(lx, ks_env));
+        acc_y = hn::Add(acc_y, hn::Mul(ly, ks_env));
+        acc_z = hn::Add(acc_z, hn::Mul(lz, ks_env));
     }
-    return acc;
+    out_x = acc_x, out_y = acc_y, out_z = acc_z;
 }
 
 void ProbeBatch(const ProbeView& probe, const Chain& chain, const ProbeInputs& in, float* r, float* g, float* b) {
@@ -337,10 +364,11 @@ void ProbeBatch(const ProbeView& probe, const Chain& chain, const ProbeInputs& i
     float* const out[3] = {r, g, b};
     size_t k = 0;
     for (; k + N <= in.count; k += N) {
-        const V3 lo = ProbeVector(df, job, s, k);
-        hn::StoreU(lo.x, df, r + k);
-        hn::StoreU(lo.y, df, g + k);
-        hn::StoreU(lo.z, df, b + k);
+        VF lo_x, lo_y, lo_z;
+        ProbeVector(df, job, s, k, lo_x, lo_y, lo_z);
+        hn::StoreU(lo_x, df, r + k);
+        hn::StoreU(lo_y, df, g + k);
+        hn::StoreU(lo_z, df, b + k);
     }
     if (k < in.count) {
         // The last partial vector from zero-padded copies (zeros take the fallbacks, never
@@ -356,13 +384,16 @@ void ProbeBatch(const ProbeView& probe, const Chain& chain, const ProbeInputs& i
             std::memcpy(pad[14 + c], out[c] + k, rest * sizeof(float));
             ps.acc[c] = pad[14 + c];
         }
-        const V3 lo = ProbeVector(df, job, ps, 0);
+        VF lo_x, lo_y, lo_z;
+        ProbeVector(df, job, ps, 0, lo_x, lo_y, lo_z);
         HWY_ALIGN float lanes[kMaxLanes];
-        const VF results[3] = {lo.x, lo.y, lo.z};
-        for (int c = 0; c < 3; ++c) {
-            hn::Store(results[c], df, lanes);
-            std::memcpy(out[c] + k, lanes, rest * sizeof(float));
-        }
+        const auto put = [&](VF v, float* dst) {
+            hn::Store(v, df, lanes);
+            std::memcpy(dst + k, lanes, rest * sizeof(float));
+        };
+        put(lo_x, out[0]);
+        put(lo_y, out[1]);
+        put(lo_z, out[2]);
     }
 }
 

@@ -55,50 +55,47 @@ void ShadeBatch(const ShadeJob& job, const AnalyticLighting& lighting, const Sha
 
 #else
 
-// V3, Dot3, Scale, Select and Normalize: material/simd_vec3-inl.h.
-
-// Per-lane material: colour C, perceptual roughness R and specular S.
-struct Surface {
-    V3 color;
-    VF roughness, specular;
-};
+// Dot3, Scale3, Select3 and Normalize: material/simd_vec3-inl.h. A 3-vector of lanes is
+// three VF variables (SVE's sizeless vectors can be neither members nor array elements).
 
 // Spec 2.3 analytic lighting, shade.cpp's analytic_radiance with brdf.cpp's brdf_cos and
-// specular_lobe inlined: sum_i (k_d C / pi + k_s D V F) max(n.l_i, 0) E_i + L_a C.
-HWY_INLINE V3 Radiance(DF df, const AnalyticLighting& lighting, const V3& n, const V3& v,
-                       const Surface& s, float k_d, float k_s, bool fast_smith) {
+// specular_lobe inlined: sum_i (k_d C / pi + k_s D V F) max(n.l_i, 0) E_i + L_a C, for unit n
+// and v and the per-lane material: colour C (cx, cy, cz), perceptual roughness R and specular S.
+HWY_INLINE void Radiance(DF df, const AnalyticLighting& lighting, VF nx, VF ny, VF nz, VF vx, VF vy, VF vz,
+                         VF cx, VF cy, VF cz, VF roughness, VF specular, float k_d, float k_s,
+                         bool fast_smith, VF& out_x, VF& out_y, VF& out_z) {
     const VF zero = hn::Zero(df), one = hn::Set(df, 1.0f);
     const VF pi = hn::Set(df, kPi);
     // ggx_alpha: a = R^2, floored (a NaN R also gives the floor).
-    const VF a_raw = hn::Mul(s.roughness, s.roughness);
+    const VF a_raw = hn::Mul(roughness, roughness);
     const VF min_alpha = hn::Set(df, kMinGgxAlpha);
     const VF alpha = hn::IfThenElse(hn::Gt(a_raw, min_alpha), a_raw, min_alpha);
     const VF a2 = hn::Mul(alpha, alpha);
     const VF a2m1 = hn::Sub(a2, one);
     const VF one_minus_a2 = hn::Sub(one, a2);
     const VF one_minus_a = hn::Sub(one, alpha);
-    const VF f0 = hn::Mul(hn::Set(df, 0.08f), s.specular);  // UE4 convention (spec 2.3)
+    const VF f0 = hn::Mul(hn::Set(df, 0.08f), specular);  // UE4 convention (spec 2.3)
     const VF one_minus_f0 = hn::Sub(one, f0);
     const VF kd = hn::Set(df, k_d), ks = hn::Set(df, k_s);
     // k_d C / pi, light-independent.
-    const V3 diffuse = {hn::Div(hn::Mul(kd, s.color.x), pi), hn::Div(hn::Mul(kd, s.color.y), pi),
-                        hn::Div(hn::Mul(kd, s.color.z), pi)};
-    const VF n_dot_v = hn::Max(Dot3(n, v), hn::Set(df, kMinNdotV));
-    V3 sum = {zero, zero, zero};
+    const VF diffuse_x = hn::Div(hn::Mul(kd, cx), pi), diffuse_y = hn::Div(hn::Mul(kd, cy), pi),
+             diffuse_z = hn::Div(hn::Mul(kd, cz), pi);
+    const VF n_dot_v = hn::Max(Dot3(nx, ny, nz, vx, vy, vz), hn::Set(df, kMinNdotV));
+    VF sum_x = zero, sum_y = zero, sum_z = zero;
     const int light_count = std::min(lighting.light_count, kMaxDirectionalLights);
     for (int i = 0; i < light_count; ++i) {
         const glm::vec3 lv = lighting.to_light[i];
-        const V3 l = {hn::Set(df, lv.x), hn::Set(df, lv.y), hn::Set(df, lv.z)};
+        const VF lx = hn::Set(df, lv.x), ly = hn::Set(df, lv.y), lz = hn::Set(df, lv.z);
         // h = normalize(v + l), or n where v + l has no direction.
-        const V3 h_raw = {hn::Add(v.x, l.x), hn::Add(v.y, l.y), hn::Add(v.z, l.z)};
-        const VF h_length2 = Dot3(h_raw, h_raw);
-        const V3 h_unit = Scale(h_raw, hn::Div(one, hn::Sqrt(h_length2)));
-        const V3 h = Select(hn::Gt(h_length2, hn::Set(df, 1.0e-12f)), h_unit, n);
-        const VF n_dot_l = hn::Max(Dot3(n, l), zero);
+        VF hx = hn::Add(vx, lx), hy = hn::Add(vy, ly), hz = hn::Add(vz, lz);
+        const VF h_length2 = Dot3(hx, hy, hz, hx, hy, hz);
+        Scale3(hx, hy, hz, hn::Div(one, hn::Sqrt(h_length2)));
+        Select3(hn::Gt(h_length2, hn::Set(df, 1.0e-12f)), hx, hy, hz, nx, ny, nz, hx, hy, hz);
+        const VF n_dot_l = hn::Max(Dot3(nx, ny, nz, lx, ly, lz), zero);
         // brdf.cpp's std::fmin(std::fmax(x, 0), 1): rounding can put a dot of unit vectors
         // just above 1, and (1 - v.h)^5 or D_GGX must not see it.
-        const VF n_dot_h = hn::Min(hn::Max(Dot3(n, h), zero), one);
-        const VF v_dot_h = hn::Min(hn::Max(Dot3(v, h), zero), one);
+        const VF n_dot_h = hn::Min(hn::Max(Dot3(nx, ny, nz, hx, hy, hz), zero), one);
+        const VF v_dot_h = hn::Min(hn::Max(Dot3(vx, vy, vz, hx, hy, hz), zero), one);
         // d_ggx = a^2 / (pi d d), d = (n.h)^2 (a^2 - 1) + 1.
         const VF d = hn::Add(hn::Mul(hn::Mul(n_dot_h, n_dot_h), a2m1), one);
         const VF d_ggx = hn::Div(a2, hn::Mul(hn::Mul(pi, d), d));
@@ -123,13 +120,14 @@ HWY_INLINE V3 Radiance(DF df, const AnalyticLighting& lighting, const V3& n, con
             const VF f = hn::Mul(hn::Add(diff, spec), n_dot_l);
             return hn::Add(acc, hn::Mul(f, hn::Set(df, irradiance)));
         };
-        sum = {channel(sum.x, diffuse.x, e.x), channel(sum.y, diffuse.y, e.y),
-               channel(sum.z, diffuse.z, e.z)};
+        sum_x = channel(sum_x, diffuse_x, e.x);
+        sum_y = channel(sum_y, diffuse_y, e.y);
+        sum_z = channel(sum_z, diffuse_z, e.z);
     }
     const glm::vec3 la = lighting.ambient_radiance;
-    return {hn::Add(sum.x, hn::Mul(hn::Set(df, la.x), s.color.x)),
-            hn::Add(sum.y, hn::Mul(hn::Set(df, la.y), s.color.y)),
-            hn::Add(sum.z, hn::Mul(hn::Set(df, la.z), s.color.z))};
+    out_x = hn::Add(sum_x, hn::Mul(hn::Set(df, la.x), cx));
+    out_y = hn::Add(sum_y, hn::Mul(hn::Set(df, la.y), cy));
+    out_z = hn::Add(sum_z, hn::Mul(hn::Set(df, la.z), cz));
 }
 
 // The 12 per-point input streams of ShadeInputs used here (uv and p feed the mask only).
@@ -138,42 +136,52 @@ struct Streams {
 };
 
 // One vector of points starting at k: unit n and v (shade.cpp's unit_normal_and_view), the
-// surface, the radiance.
-HWY_INLINE V3 ShadeVector(DF df, const ShadeJob& job, const AnalyticLighting& lighting,
-                          const Streams& s, const float* M, size_t k, bool fast_smith, Surface& surface) {
-    MF has_n, has_v;
-    const V3 n_unit = Normalize(df, {hn::LoadU(df, s.nx + k), hn::LoadU(df, s.ny + k), hn::LoadU(df, s.nz + k)}, has_n);
-    const V3 v_unit = Normalize(df, {hn::LoadU(df, s.vx + k), hn::LoadU(df, s.vy + k), hn::LoadU(df, s.vz + k)}, has_v);
+// surface (colour c, roughness, specular), the radiance (lo).
+HWY_INLINE void ShadeVector(DF df, const ShadeJob& job, const AnalyticLighting& lighting, const Streams& s,
+                            const float* M, size_t k, bool fast_smith, VF& cx, VF& cy, VF& cz,
+                            VF& roughness, VF& specular, VF& lo_x, VF& lo_y, VF& lo_z) {
+    VF ux = hn::LoadU(df, s.nx + k), uy = hn::LoadU(df, s.ny + k), uz = hn::LoadU(df, s.nz + k);
+    VF wx = hn::LoadU(df, s.vx + k), wy = hn::LoadU(df, s.vy + k), wz = hn::LoadU(df, s.vz + k);
+    const MF has_n = Normalize(df, ux, uy, uz);  // (ux, uy, uz): the unit normal where has_n
+    const MF has_v = Normalize(df, wx, wy, wz);  // (wx, wy, wz): the unit view where has_v
     // Both unusable: n = v = +z; one unusable: it takes the other.
-    const V3 up = {hn::Zero(df), hn::Zero(df), hn::Set(df, 1.0f)};
-    const V3 n = Select(has_n, n_unit, Select(has_v, v_unit, up));
-    const V3 v = Select(has_v, v_unit, Select(has_n, n_unit, up));
-    const V3 base = {hn::LoadU(df, s.br + k), hn::LoadU(df, s.bg + k), hn::LoadU(df, s.bb + k)};
+    const VF zero = hn::Zero(df), one = hn::Set(df, 1.0f);
+    VF nx, ny, nz, vx, vy, vz;
+    Select3(has_v, wx, wy, wz, zero, zero, one, nx, ny, nz);
+    Select3(has_n, ux, uy, uz, nx, ny, nz, nx, ny, nz);
+    Select3(has_n, ux, uy, uz, zero, zero, one, vx, vy, vz);
+    Select3(has_v, wx, wy, wz, vx, vy, vz, vx, vy, vz);
+    const VF bx = hn::LoadU(df, s.br + k), by = hn::LoadU(df, s.bg + k), bz = hn::LoadU(df, s.bb + k);
     float k_d, k_s;
     if (job.wet) {
         const WetParams& p = *job.wet;
         // Paper 2.3.1-2.3.2 (brdf.cpp's wet_dark_color and wet_surface_mix):
         // T = beta A + (1 - beta) B; C = (1 - M) B + M T; R = (1 - M) J + M K; S = (1 - M) Y + M Z.
         const VF m = hn::Load(df, M + k);
-        const VF dry = hn::Sub(hn::Set(df, 1.0f), m);
+        const VF dry = hn::Sub(one, m);
         const VF beta = hn::Set(df, p.beta), rest = hn::Set(df, 1.0f - p.beta);
         const auto mix = [&](VF b, float a) {
             const VF t = hn::Add(hn::Mul(beta, hn::Set(df, a)), hn::Mul(rest, b));
             return hn::Add(hn::Mul(dry, b), hn::Mul(m, t));
         };
-        surface.color = {mix(base.x, p.dark_color.x), mix(base.y, p.dark_color.y), mix(base.z, p.dark_color.z)};
-        surface.roughness = hn::Add(hn::Mul(dry, hn::Set(df, p.roughness_dry)), hn::Mul(m, hn::Set(df, p.roughness_wet)));
-        surface.specular = hn::Add(hn::Mul(dry, hn::Set(df, p.specular_dry)), hn::Mul(m, hn::Set(df, p.specular_wet)));
+        cx = mix(bx, p.dark_color.x);
+        cy = mix(by, p.dark_color.y);
+        cz = mix(bz, p.dark_color.z);
+        roughness = hn::Add(hn::Mul(dry, hn::Set(df, p.roughness_dry)), hn::Mul(m, hn::Set(df, p.roughness_wet)));
+        specular = hn::Add(hn::Mul(dry, hn::Set(df, p.specular_dry)), hn::Mul(m, hn::Set(df, p.specular_wet)));
         k_d = p.k_d;
         k_s = p.k_s;
     } else {
-        surface.color = base;
-        surface.roughness = hn::Set(df, job.dry->roughness);
-        surface.specular = hn::Set(df, job.dry->specular);
+        cx = bx;
+        cy = by;
+        cz = bz;
+        roughness = hn::Set(df, job.dry->roughness);
+        specular = hn::Set(df, job.dry->specular);
         k_d = job.dry->k_d;
         k_s = job.dry->k_s;
     }
-    return Radiance(df, lighting, n, v, surface, k_d, k_s, fast_smith);
+    Radiance(df, lighting, nx, ny, nz, vx, vy, vz, cx, cy, cz, roughness, specular, k_d, k_s, fast_smith,
+             lo_x, lo_y, lo_z);
 }
 
 // Points per block: the mask kernels' block size.
@@ -206,17 +214,17 @@ void ShadeBatch(const ShadeJob& job, const AnalyticLighting& lighting, const Sha
                            in.vz + base, in.br + base, in.bg + base, in.bb + base};
         size_t k = 0;
         for (; k + N <= m; k += N) {
-            Surface surface;
-            const V3 lo = ShadeVector(df, job, lighting, s, M, k, fast_smith, surface);
-            hn::StoreU(lo.x, df, out.r + base + k);
-            hn::StoreU(lo.y, df, out.g + base + k);
-            hn::StoreU(lo.z, df, out.b + base + k);
+            VF cx, cy, cz, roughness, specular, lo_x, lo_y, lo_z;
+            ShadeVector(df, job, lighting, s, M, k, fast_smith, cx, cy, cz, roughness, specular, lo_x, lo_y, lo_z);
+            hn::StoreU(lo_x, df, out.r + base + k);
+            hn::StoreU(lo_y, df, out.g + base + k);
+            hn::StoreU(lo_z, df, out.b + base + k);
             if (out.cr) {
-                hn::StoreU(surface.color.x, df, out.cr + base + k);
-                hn::StoreU(surface.color.y, df, out.cg + base + k);
-                hn::StoreU(surface.color.z, df, out.cb + base + k);
-                hn::StoreU(surface.roughness, df, out.roughness + base + k);
-                hn::StoreU(surface.specular, df, out.specular + base + k);
+                hn::StoreU(cx, df, out.cr + base + k);
+                hn::StoreU(cy, df, out.cg + base + k);
+                hn::StoreU(cz, df, out.cb + base + k);
+                hn::StoreU(roughness, df, out.roughness + base + k);
+                hn::StoreU(specular, df, out.specular + base + k);
             }
         }
         if (k < m) {
@@ -229,15 +237,22 @@ void ShadeBatch(const ShadeJob& job, const AnalyticLighting& lighting, const Sha
             const Streams ps = {pad[0], pad[1], pad[2], pad[3], pad[4], pad[5], pad[6], pad[7], pad[8]};
             HWY_ALIGN float pm[kMaxLanes] = {};
             std::memcpy(pm, M + k, rest * sizeof(float));
-            Surface surface;
-            const V3 lo = ShadeVector(df, job, lighting, ps, pm, 0, fast_smith, surface);
-            HWY_ALIGN float lanes[8][kMaxLanes];
-            const VF results[8] = {lo.x, lo.y, lo.z, surface.color.x, surface.color.y, surface.color.z,
-                                   surface.roughness, surface.specular};
-            float* const dst[8] = {out.r, out.g, out.b, out.cr, out.cg, out.cb, out.roughness, out.specular};
-            for (int c = 0; c < (out.cr ? 8 : 3); ++c) {
-                hn::Store(results[c], df, lanes[c]);
-                std::memcpy(dst[c] + base + k, lanes[c], rest * sizeof(float));
+            VF cx, cy, cz, roughness, specular, lo_x, lo_y, lo_z;
+            ShadeVector(df, job, lighting, ps, pm, 0, fast_smith, cx, cy, cz, roughness, specular, lo_x, lo_y, lo_z);
+            HWY_ALIGN float lanes[kMaxLanes];
+            const auto put = [&](VF v, float* dst) {
+                hn::Store(v, df, lanes);
+                std::memcpy(dst + base + k, lanes, rest * sizeof(float));
+            };
+            put(lo_x, out.r);
+            put(lo_y, out.g);
+            put(lo_z, out.b);
+            if (out.cr) {
+                put(cx, out.cr);
+                put(cy, out.cg);
+                put(cz, out.cb);
+                put(roughness, out.roughness);
+                put(specular, out.specular);
             }
         }
         if (out.mask) std::memcpy(out.mask + base, M, m * sizeof(float));

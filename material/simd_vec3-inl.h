@@ -23,48 +23,56 @@ using DF = hwy::HWY_NAMESPACE::ScalableTag<float>;
 using VF = hwy::HWY_NAMESPACE::Vec<DF>;
 using MF = hwy::HWY_NAMESPACE::Mask<DF>;
 
-struct V3 {
-    VF x, y, z;
-};
+// A 3-vector of lanes is three VF variables, passed and returned component by component
+// (x, y, z), never a struct or an array of vectors: SVE's vectors are sizeless types, which
+// can be neither members nor array elements, and a struct's implicit constructors would lie
+// outside the per-target attribute region (NEON's "target specific option mismatch").
 
 // brdf.cpp's dot3: (a.x b.x + a.y b.y) + a.z b.z.
-HWY_INLINE VF Dot3(const V3& a, const V3& b) {
+HWY_INLINE VF Dot3(VF ax, VF ay, VF az, VF bx, VF by, VF bz) {
     namespace hn = hwy::HWY_NAMESPACE;
-    return hn::Add(hn::Add(hn::Mul(a.x, b.x), hn::Mul(a.y, b.y)), hn::Mul(a.z, b.z));
+    return hn::Add(hn::Add(hn::Mul(ax, bx), hn::Mul(ay, by)), hn::Mul(az, bz));
 }
 
-HWY_INLINE V3 Scale(const V3& a, VF s) {
+// (x, y, z) *= s, in place.
+HWY_INLINE void Scale3(VF& x, VF& y, VF& z, VF s) {
     namespace hn = hwy::HWY_NAMESPACE;
-    return {hn::Mul(a.x, s), hn::Mul(a.y, s), hn::Mul(a.z, s)};
+    x = hn::Mul(x, s);
+    y = hn::Mul(y, s);
+    z = hn::Mul(z, s);
 }
 
-HWY_INLINE V3 Select(MF m, const V3& a, const V3& b) {
+// o = m ? a : b per lane and component (o may be a or b).
+HWY_INLINE void Select3(MF m, VF ax, VF ay, VF az, VF bx, VF by, VF bz, VF& ox, VF& oy, VF& oz) {
     namespace hn = hwy::HWY_NAMESPACE;
-    return {hn::IfThenElse(m, a.x, b.x), hn::IfThenElse(m, a.y, b.y), hn::IfThenElse(m, a.z, b.z)};
+    ox = hn::IfThenElse(m, ax, bx);
+    oy = hn::IfThenElse(m, ay, by);
+    oz = hn::IfThenElse(m, az, bz);
 }
 
-// shade.cpp's normalize_into. A squared length in (1e-30, FLT_MAX] is used directly; outside
-// it (underflow or overflow) the vector is first divided by its largest component, and only a
-// zero, NaN or infinite vector has no direction (ok = false). Lanes compute both paths.
-HWY_INLINE V3 Normalize(DF df, const V3& p, MF& ok) {
+// shade.cpp's normalize_into, in place; returns where the vector has a direction. A squared
+// length in (1e-30, FLT_MAX] is used directly; outside it (underflow or overflow) the vector
+// is first divided by its largest component, and only a zero, NaN or infinite vector has no
+// direction (false lanes). Lanes compute both paths.
+HWY_INLINE MF Normalize(DF df, VF& x, VF& y, VF& z) {
     namespace hn = hwy::HWY_NAMESPACE;
     const VF one = hn::Set(df, 1.0f), max_float = hn::Set(df, FLT_MAX);
-    const VF length2 = Dot3(p, p);
+    const VF length2 = Dot3(x, y, z, x, y, z);
     const MF direct = hn::And(hn::Gt(length2, hn::Set(df, 1.0e-30f)), hn::Le(length2, max_float));
     if (HWY_LIKELY(hn::AllTrue(df, direct))) {  // the usual case: skip the rescale's divisions
-        ok = direct;
-        return Scale(p, hn::Div(one, hn::Sqrt(length2)));
+        Scale3(x, y, z, hn::Div(one, hn::Sqrt(length2)));
+        return direct;
     }
     // std::max(|x|, std::max(|y|, |z|)); lanes with a NaN component fail below either way.
-    const VF largest = hn::Max(hn::Abs(p.x), hn::Max(hn::Abs(p.y), hn::Abs(p.z)));
-    const V3 scaled = {hn::Div(p.x, largest), hn::Div(p.y, largest), hn::Div(p.z, largest)};
-    const VF scaled_length2 = Dot3(scaled, scaled);  // in [1, 3] unless a component was NaN
+    const VF largest = hn::Max(hn::Abs(x), hn::Max(hn::Abs(y), hn::Abs(z)));
+    const VF sx = hn::Div(x, largest), sy = hn::Div(y, largest), sz = hn::Div(z, largest);
+    const VF scaled_length2 = Dot3(sx, sy, sz, sx, sy, sz);  // in [1, 3] unless a component was NaN
     const MF rescaled = hn::And(hn::And(hn::Gt(largest, hn::Zero(df)), hn::Le(largest, max_float)),
                                 hn::And(hn::Ge(scaled_length2, one), hn::Le(scaled_length2, hn::Set(df, 3.0f))));
-    ok = hn::Or(direct, rescaled);
-    const V3 q = Select(direct, p, scaled);
+    Select3(direct, x, y, z, sx, sy, sz, x, y, z);
     const VF q_length2 = hn::IfThenElse(direct, length2, scaled_length2);
-    return Scale(q, hn::Div(one, hn::Sqrt(q_length2)));
+    Scale3(x, y, z, hn::Div(one, hn::Sqrt(q_length2)));
+    return hn::Or(direct, rescaled);
 }
 
 #endif  // HWY_TARGET != HWY_SCALAR
