@@ -15,8 +15,8 @@ set(WETCLOTH_ENGINE_SOURCES
   pipeline/batch_shading.cpp pipeline/block_costs.cpp
   # image: framebuffer file I/O, image metrics
   image/image_io.cpp image/image_compare.cpp
-  # raytrace: the one Embree device
-  raytrace/embree_device.cpp
+  # raytrace: the one Embree device, the one world-space scene for it
+  raytrace/embree_device.cpp raytrace/world_geometry.cpp
   # probe: planning, baking and loading reflection probes
   probe/probe.cpp
   # reference: the ray-cast, double-precision yardstick

@@ -3,6 +3,7 @@
 #include "engine/probe/probe.h"
 
 #include "engine/raytrace/embree_device.h"
+#include "engine/raytrace/world_geometry.h"
 #include "engine/core/error.h"
 #include "engine/core/json_fields.h"
 #include "engine/core/text.h"
@@ -22,8 +23,6 @@
 #include <tbb/task_arena.h>
 
 #include <glm/geometric.hpp>
-#include <glm/gtc/matrix_inverse.hpp>
-#include <glm/mat3x3.hpp>
 
 #include <algorithm>
 #include <chrono>
@@ -269,32 +268,32 @@ ProbeView BakedProbe::view(EnvBrdfMode mode) const {
 
 namespace {
 
-// One Embree geometry per drawable instance, its vertices in world space.
-struct Geometry {
-    int instance = -1;
-    const Mesh* mesh = nullptr;
-    const Material* material = nullptr;
-    std::vector<glm::vec3> world_position;
-    std::vector<glm::vec3> world_normal;
-    std::vector<uint32_t> triangles;  // source triangle index per Embree primitive
-    std::vector<float> uv_per_metre;  // per Embree primitive: sqrt(uv area / world area)
-};
-
-// Rays from the probe see single-sided triangles only from their front (the rasterizer culls
-// back faces unless doubleSided); shadow rays see every triangle.
-void front_face_filter(const RTCFilterFunctionNArguments* args) {
-    const auto* g = static_cast<const Geometry*>(args->geometryUserPtr);
-    for (unsigned i = 0; i < args->N; ++i) {
-        if (args->valid[i] != -1) continue;
-        const unsigned prim = RTCHitN_primID(args->hit, args->N, i);
-        const uint32_t t = g->triangles[prim];
-        const uint32_t* idx = &g->mesh->indices[size_t(t) * 3];
-        const glm::vec3 p0 = g->world_position[idx[0]], p1 = g->world_position[idx[1]], p2 = g->world_position[idx[2]];
-        const glm::vec3 fn = glm::cross(p1 - p0, p2 - p0);
-        const glm::vec3 dir(RTCRayN_dir_x(args->ray, args->N, i), RTCRayN_dir_y(args->ray, args->N, i),
-                            RTCRayN_dir_z(args->ray, args->N, i));
-        if (!(glm::dot(fn, dir) < 0.0f)) args->valid[i] = 0;
+// The texture density of each Embree primitive, sqrt(uv area / world area): uv units per metre,
+// for the ray-cone texture LOD.
+std::vector<float> uv_per_metre(const WorldInstance<float>& w) {
+    std::vector<float> density(w.triangle.size(), 0.0f);
+    const Mesh& mesh = *w.mesh;
+    for (size_t prim = 0; prim < w.triangle.size(); ++prim) {
+        const uint32_t* idx = w.corners(unsigned(prim));
+        const glm::vec3 p0 = w.position[idx[0]], p1 = w.position[idx[1]], p2 = w.position[idx[2]];
+        const float world_area = glm::length(glm::cross(p1 - p0, p2 - p0));
+        float uv_area = 0.0f;
+        if (idx[2] < mesh.uvs.size() && idx[1] < mesh.uvs.size() && idx[0] < mesh.uvs.size()) {
+            const glm::vec2 a = mesh.uvs[idx[1]] - mesh.uvs[idx[0]], b = mesh.uvs[idx[2]] - mesh.uvs[idx[0]];
+            uv_area = std::fabs(a.x * b.y - a.y * b.x);
+        }
+        const float d = world_area > 0.0f ? std::sqrt(uv_area / world_area) : 0.0f;
+        density[prim] = std::isfinite(d) ? d : 0.0f;
     }
+    return density;
+}
+
+// Shadow rays start this far off the surface: 1e-5 of the scene's diagonal (1e-4 when it has
+// no finite extent).
+float shadow_offset_for(const Bounds& all) {
+    if (all.empty()) return 1e-4f;
+    const float extent = glm::length(all.max - all.min);
+    return std::isfinite(extent) && extent > 0.0f ? 1e-5f * extent : 1e-4f;
 }
 
 }  // namespace
@@ -303,20 +302,22 @@ struct ProbeBaker::Impl {
     const Scene& scene;
     Environment environment;
     EmbreeDevice device;
-    RTCScene rtc = nullptr;
-    std::vector<std::unique_ptr<Geometry>> geometries;  // by Embree geometry id
+    // Rays from the probe see single-sided triangles only from their front (the rasterizer culls
+    // back faces unless doubleSided); shadow rays see every triangle. Only finite positions are
+    // required: a hit whose shading is not finite is black (trace).
+    WorldGeometry<float> world;              // by instance = Embree geometry id
+    std::vector<std::vector<float>> density;  // by instance, per Embree primitive: uv_per_metre
+    EmbreeScene rtc;
     AnalyticLighting lighting;
     float shadow_offset = 1e-4f;
 
     Impl(const Scene& s, const Environment& env) : scene(s), environment(env) {}
-    ~Impl() {
-        if (rtc) rtcReleaseScene(rtc);
-    }
 
     void build();
     glm::vec3 trace(glm::vec3 origin, glm::vec3 dir, const std::vector<WetFrame>& frames, float cone_angle,
                     int exclude_instance = -1) const;
-    glm::vec3 shade(const Geometry& g, unsigned prim, float bu, float bv, glm::vec3 origin, glm::vec3 dir, float t,
+    AnalyticLighting lights_reaching(glm::vec3 x, glm::vec3 face, glm::vec3 n) const;
+    glm::vec3 shade(unsigned instance, unsigned prim, float bu, float bv, glm::vec3 origin, glm::vec3 dir, float t,
                     const std::vector<WetFrame>& frames, float cone_angle) const;
     std::vector<WetFrame> wet_frames(double time) const {
         std::vector<WetFrame> frames(scene.materials.size());
@@ -328,128 +329,21 @@ struct ProbeBaker::Impl {
 
 void ProbeBaker::Impl::build() {
     lighting = make_frame_setup(scene, 16, 9).lighting;
-    const Bounds all = scene.world_bounds();
-    if (!all.empty()) {
-        const float extent = glm::length(all.max - all.min);
-        if (std::isfinite(extent) && extent > 0.0f) shadow_offset = 1e-5f * extent;
-    }
-    rtc = rtcNewScene(device.get());
-    device.check("creating the scene");
-    rtcSetSceneFlags(rtc, RTC_SCENE_FLAG_ROBUST);
-    rtcSetSceneBuildQuality(rtc, RTC_BUILD_QUALITY_HIGH);
-    for (size_t i = 0; i < scene.instances.size(); ++i) {
-        const Instance& instance = scene.instances[i];
-        if (instance.mesh < 0 || size_t(instance.mesh) >= scene.meshes.size()) continue;
-        const Mesh& mesh = scene.meshes[size_t(instance.mesh)];
-        auto g = std::make_unique<Geometry>();
-        g->instance = int(i);
-        g->mesh = &mesh;
-        g->material = &scene.materials.at(size_t(mesh.material));
-        const bool posed = !mesh.posed_positions.empty();
-        if (posed) {
-            g->world_position = mesh.posed_positions;
-            g->world_normal = mesh.posed_normals.size() == mesh.posed_positions.size() ? mesh.posed_normals : mesh.normals;
-        } else {
-            const glm::mat3 world_normal_matrix(normal_matrix(instance.world));
-            g->world_position.resize(mesh.positions.size());
-            g->world_normal.resize(mesh.positions.size());
-            for (size_t k = 0; k < mesh.positions.size(); ++k) {
-                g->world_position[k] = glm::vec3(instance.world * glm::vec4(mesh.positions[k], 1.0f));
-                g->world_normal[k] = world_normal_matrix * (k < mesh.normals.size() ? mesh.normals[k] : glm::vec3(0.0f));
-            }
-        }
-        // Triangles with a non-finite vertex are dropped, as the rasterizer drops them.
-        const size_t tri_count = mesh.indices.size() / 3;
-        for (size_t t = 0; t < tri_count; ++t) {
-            const uint32_t* idx = &mesh.indices[t * 3];
-            if (idx[0] >= g->world_position.size() || idx[1] >= g->world_position.size() ||
-                idx[2] >= g->world_position.size())
-                continue;
-            const glm::vec3 p0 = g->world_position[idx[0]], p1 = g->world_position[idx[1]], p2 = g->world_position[idx[2]];
-            if (!finite3(p0) || !finite3(p1) || !finite3(p2)) continue;
-            g->triangles.push_back(uint32_t(t));
-            const float world_area = glm::length(glm::cross(p1 - p0, p2 - p0));
-            float uv_area = 0.0f;
-            if (idx[2] < mesh.uvs.size() && idx[1] < mesh.uvs.size() && idx[0] < mesh.uvs.size()) {
-                const glm::vec2 a = mesh.uvs[idx[1]] - mesh.uvs[idx[0]], b = mesh.uvs[idx[2]] - mesh.uvs[idx[0]];
-                uv_area = std::fabs(a.x * b.y - a.y * b.x);
-            }
-            const float density = world_area > 0.0f ? std::sqrt(uv_area / world_area) : 0.0f;
-            g->uv_per_metre.push_back(std::isfinite(density) ? density : 0.0f);
-        }
-        if (g->triangles.empty()) continue;
-        RTCGeometry geom = rtcNewGeometry(device.get(), RTC_GEOMETRY_TYPE_TRIANGLE);
-        device.check("creating a triangle geometry");
-        auto* vb = static_cast<float*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
-                                                               3 * sizeof(float), g->world_position.size()));
-        auto* ib = static_cast<uint32_t*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
-                                                                  3 * sizeof(uint32_t), g->triangles.size()));
-        device.check("allocating geometry buffers");
-        if (!vb || !ib) {
-            rtcReleaseGeometry(geom);
-            fail("embree: cannot allocate the geometry buffers of instance " + std::to_string(i));
-        }
-        for (size_t k = 0; k < g->world_position.size(); ++k) {
-            const glm::vec3 p = finite3(g->world_position[k]) ? g->world_position[k] : glm::vec3(0.0f);
-            vb[3 * k] = p.x, vb[3 * k + 1] = p.y, vb[3 * k + 2] = p.z;
-        }
-        for (size_t k = 0; k < g->triangles.size(); ++k)
-            for (int c = 0; c < 3; ++c) ib[3 * k + size_t(c)] = mesh.indices[size_t(g->triangles[k]) * 3 + size_t(c)];
-        rtcSetGeometryUserData(geom, g.get());
-        if (!g->material->double_sided) rtcSetGeometryIntersectFilterFunction(geom, &front_face_filter);
-        rtcCommitGeometry(geom);
-        const unsigned id = rtcAttachGeometry(rtc, geom);
-        rtcReleaseGeometry(geom);
-        device.check("adding instance " + std::to_string(i));
-        if (id != geometries.size()) fail("embree: unexpected geometry id " + std::to_string(id));
-        geometries.push_back(std::move(g));
-    }
-    rtcCommitScene(rtc);
-    device.check("building the scene");
+    shadow_offset = shadow_offset_for(scene.world_bounds());
+    world = build_world_geometry<float>(scene, VertexRule::Position);
+    density.resize(world.size());
+    for (size_t i = 0; i < world.size(); ++i)
+        if (!world[i].triangle.empty()) density[i] = uv_per_metre(world[i]);
+    rtc = EmbreeScene(device, world);
 }
 
-glm::vec3 ProbeBaker::Impl::shade(const Geometry& g, unsigned prim, float bu, float bv, glm::vec3 origin,
-                                  glm::vec3 dir, float t, const std::vector<WetFrame>& frames,
-                                  float cone_angle) const {
-    const Mesh& mesh = *g.mesh;
-    const Material& material = *g.material;
-    const uint32_t tri = g.triangles[prim];
-    const uint32_t i0 = mesh.indices[size_t(tri) * 3], i1 = mesh.indices[size_t(tri) * 3 + 1],
-                   i2 = mesh.indices[size_t(tri) * 3 + 2];
-    const float w0 = 1.0f - bu - bv;
-    auto lerp3 = [&](const std::vector<glm::vec3>& a) {
-        if (a.size() <= std::max(i0, std::max(i1, i2))) return glm::vec3(0.0f);
-        return a[i0] * w0 + a[i1] * bu + a[i2] * bv;
-    };
-    const glm::vec2 uv = mesh.uvs.size() > std::max(i0, std::max(i1, i2))
-                             ? mesh.uvs[i0] * w0 + mesh.uvs[i1] * bu + mesh.uvs[i2] * bv
-                             : glm::vec2(0.0f);
-    const glm::vec3 p_object = lerp3(mesh.positions);  // the noise domain (bind pose for skinned meshes)
-    const glm::vec3 x = lerp3(g.world_position);
-    glm::vec3 n = lerp3(g.world_normal);
-    const glm::vec3 p0 = g.world_position[i0], p1 = g.world_position[i1], p2 = g.world_position[i2];
-    glm::vec3 face = unit_or(glm::cross(p1 - p0, p2 - p0), -dir);
-    const bool back = glm::dot(face, dir) > 0.0f;
-    if (back) {
-        face = -face;
-        n = -n;  // a double-sided triangle seen from behind: its normal faces the viewer (glTF)
-    }
-
-    glm::vec3 base(material.base_color_factor);
-    if (material.base_color.texture >= 0 && size_t(material.base_color.texture) < scene.textures.size()) {
-        // Texture LOD from a ray cone: the footprint of one probe texel at the hit, in uv units.
-        const float cos_in = std::max(std::fabs(glm::dot(face, dir)), 0.05f);
-        const float footprint = t * cone_angle / cos_in * g.uv_per_metre[prim];
-        const float duv = std::isfinite(footprint) ? footprint : 0.0f;
-        const glm::vec4 c = sample_texture(scene.textures[size_t(material.base_color.texture)], material.base_color, uv,
-                                           glm::vec2(duv, 0.0f), glm::vec2(0.0f, duv));
-        base *= glm::vec3(c);
-    }
-
-    // Direct light: only the lights a shadow ray reaches.
+// The frame's lights a shadow ray from hit point x (geometric normal face, shading normal n)
+// reaches, plus the ambient: the direct light of the probe's shading.
+AnalyticLighting ProbeBaker::Impl::lights_reaching(glm::vec3 x, glm::vec3 face, glm::vec3 n) const {
     AnalyticLighting lit;
     lit.ambient_radiance = lighting.ambient_radiance;
-    const glm::vec3 shadow_origin = x + face * (shadow_offset + 1e-6f * std::max({std::fabs(x.x), std::fabs(x.y), std::fabs(x.z)}));
+    const float lift = shadow_offset + 1e-6f * std::max({std::fabs(x.x), std::fabs(x.y), std::fabs(x.z)});
+    const glm::vec3 shadow_origin = x + face * lift;
     for (int l = 0; l < lighting.light_count; ++l) {
         const glm::vec3 to_light = lighting.to_light[l];
         if (glm::dot(face, to_light) <= 0.0f && glm::dot(n, to_light) <= 0.0f) continue;  // no light reaches
@@ -462,14 +356,55 @@ glm::vec3 ProbeBaker::Impl::shade(const Geometry& g, unsigned prim, float bu, fl
         ray.flags = 0;
         RTCIntersectContext context;
         rtcInitIntersectContext(&context);
-        rtcOccluded1(rtc, &context, &ray);
+        rtcOccluded1(rtc.get(), &context, &ray);
         if (ray.tfar >= 0.0f) {
             lit.to_light[lit.light_count] = to_light;
             lit.irradiance[lit.light_count] = lighting.irradiance[l];
             ++lit.light_count;
         }
     }
+    return lit;
+}
 
+glm::vec3 ProbeBaker::Impl::shade(unsigned instance, unsigned prim, float bu, float bv, glm::vec3 origin,
+                                  glm::vec3 dir, float t, const std::vector<WetFrame>& frames,
+                                  float cone_angle) const {
+    const WorldInstance<float>& g = world[instance];
+    const Mesh& mesh = *g.mesh;
+    const Material& material = *g.material;
+    const uint32_t* corners = g.corners(prim);
+    const uint32_t i0 = corners[0], i1 = corners[1], i2 = corners[2];
+    const float w0 = 1.0f - bu - bv;
+    auto lerp3 = [&](const std::vector<glm::vec3>& a) {
+        if (a.size() <= std::max(i0, std::max(i1, i2))) return glm::vec3(0.0f);
+        return a[i0] * w0 + a[i1] * bu + a[i2] * bv;
+    };
+    const glm::vec2 uv = mesh.uvs.size() > std::max(i0, std::max(i1, i2))
+                             ? mesh.uvs[i0] * w0 + mesh.uvs[i1] * bu + mesh.uvs[i2] * bv
+                             : glm::vec2(0.0f);
+    const glm::vec3 p_object = lerp3(mesh.positions);  // the noise domain (bind pose for skinned meshes)
+    const glm::vec3 x = lerp3(g.position);
+    glm::vec3 n = lerp3(g.normal);
+    const glm::vec3 p0 = g.position[i0], p1 = g.position[i1], p2 = g.position[i2];
+    glm::vec3 face = unit_or(glm::cross(p1 - p0, p2 - p0), -dir);
+    const bool back = glm::dot(face, dir) > 0.0f;
+    if (back) {
+        face = -face;
+        n = -n;  // a double-sided triangle seen from behind: its normal faces the viewer (glTF)
+    }
+
+    glm::vec3 base(material.base_color_factor);
+    if (material.base_color.texture >= 0 && size_t(material.base_color.texture) < scene.textures.size()) {
+        // Texture LOD from a ray cone: the footprint of one probe texel at the hit, in uv units.
+        const float cos_in = std::max(std::fabs(glm::dot(face, dir)), 0.05f);
+        const float footprint = t * cone_angle / cos_in * density[instance][prim];
+        const float duv = std::isfinite(footprint) ? footprint : 0.0f;
+        const glm::vec4 c = sample_texture(scene.textures[size_t(material.base_color.texture)], material.base_color, uv,
+                                           glm::vec2(duv, 0.0f), glm::vec2(0.0f, duv));
+        base *= glm::vec3(c);
+    }
+
+    const AnalyticLighting lit = lights_reaching(x, face, n);
     const glm::vec3 view = origin - x;
     const float u_[1] = {uv.x}, v_[1] = {uv.y};
     const float px[1] = {p_object.x}, py[1] = {p_object.y}, pz[1] = {p_object.z};
@@ -507,22 +442,19 @@ glm::vec3 ProbeBaker::Impl::trace(glm::vec3 origin, glm::vec3 dir, const std::ve
     rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
     RTCIntersectContext context;
     rtcInitIntersectContext(&context);
-    rtcIntersect1(rtc, &context, &rh);
+    rtcIntersect1(rtc.get(), &context, &rh);
     // Hits on the excluded instance: go on along the same ray past them (the same ray gives the
     // same t, so the next float after it skips exactly that hit); a few layers at most.
-    for (int skipped = 0; exclude_instance >= 0 && rh.hit.geomID < geometries.size() &&
-                          geometries[rh.hit.geomID]->instance == exclude_instance;
-         ++skipped) {
+    for (int skipped = 0; exclude_instance >= 0 && rh.hit.geomID == unsigned(exclude_instance); ++skipped) {
         if (skipped == 64) return environment.radiance(dir);
         rh.ray.tnear = std::nextafter(rh.ray.tfar, kInf);
         rh.ray.tfar = kInf;
         rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
         rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
-        rtcIntersect1(rtc, &context, &rh);
+        rtcIntersect1(rtc.get(), &context, &rh);
     }
-    if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID || rh.hit.geomID >= geometries.size())
-        return environment.radiance(dir);
-    const glm::vec3 c = shade(*geometries[rh.hit.geomID], rh.hit.primID, rh.hit.u, rh.hit.v, origin, d, rh.ray.tfar,
+    if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID || rh.hit.geomID >= world.size()) return environment.radiance(dir);
+    const glm::vec3 c = shade(rh.hit.geomID, rh.hit.primID, rh.hit.u, rh.hit.v, origin, d, rh.ray.tfar,
                               frames, cone_angle);
     return glm::vec3(std::isfinite(c.x) ? c.x : 0.0f, std::isfinite(c.y) ? c.y : 0.0f, std::isfinite(c.z) ? c.z : 0.0f);
 }
