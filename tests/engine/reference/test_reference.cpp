@@ -3,6 +3,7 @@
 // built-in scene, and the mask it computes equal to the spec's double M at known points.
 #include "engine/image/image_compare.h"
 #include "engine/pipeline/pipeline.h"
+#include "engine/raytrace/world_geometry.h"
 #include "engine/reference/reference.h"
 #include "engine/scene/scene.h"
 #include "wetcloth/material/wet_mask.h"
@@ -13,6 +14,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <limits>
 
 namespace {
 
@@ -235,4 +237,55 @@ TEST_CASE("reference refuses probe mode and bad settings", "[reference]") {
     s.samples_per_side = 2;
     s.time = -1;
     REQUIRE_THROWS_WITH(wc::render_reference(scene, s, frame), Catch::Contains("time"));
+}
+
+TEST_CASE("world geometry: instances in world space, posed meshes as posed, unusable vertices' triangles left out, "
+          "geometry id = instance index", "[reference][raytrace]") {
+    wc::Scene scene = flat_quad(false);
+    // Vertex 3 (only in triangle 1) gets a NaN normal: the shading rule drops triangle 1, the
+    // position rule keeps it.
+    scene.meshes[0].normals[3].x = std::numeric_limits<float>::quiet_NaN();
+    wc::Mesh posed = scene.meshes[0];
+    posed.posed_positions = {{10, 0, -1}, {12, 0, -1}, {12, 2, -1}, {10, 2, -1}};
+    posed.posed_normals.assign(4, glm::vec3(0, 0, 1));
+    scene.meshes.push_back(posed);
+    wc::Mesh unusable = scene.meshes[0];
+    unusable.positions.assign(4, glm::vec3(std::numeric_limits<float>::infinity()));
+    scene.meshes.push_back(unusable);
+    scene.instances = {wc::Instance{2, glm::mat4(1.0f), "unusable"},
+                       wc::Instance{0, glm::translate(glm::mat4(1.0f), glm::vec3(1, 2, -3)), "moved"},
+                       wc::Instance{1, glm::translate(glm::mat4(1.0f), glm::vec3(50, 0, 0)), "posed"},
+                       wc::Instance{7, glm::mat4(1.0f), "no such mesh"}};
+
+    const wc::WorldGeometry<double> shading = wc::build_world_geometry<double>(scene, wc::VertexRule::Shading);
+    const wc::WorldGeometry<float> position = wc::build_world_geometry<float>(scene, wc::VertexRule::Position);
+    REQUIRE(shading.size() == 4);
+    REQUIRE(position.size() == 4);
+    CHECK(shading[0].triangle.empty());
+    CHECK(shading[1].triangle == std::vector<uint32_t>{0});
+    CHECK(position[1].triangle == std::vector<uint32_t>{0, 1});
+    CHECK(shading[1].position[2] == glm::dvec3(2, 3, -3));
+    CHECK(position[1].normal[0] == glm::vec3(0, 0, 1));
+    // A posed mesh is already in world space: its instance matrix is not applied.
+    CHECK(shading[2].position[1] == glm::dvec3(12, 0, -1));
+    CHECK(shading[2].triangle == std::vector<uint32_t>{0, 1});  // the NaN normal is the rest pose's, unread
+    CHECK(shading[3].mesh == nullptr);
+    CHECK(shading[3].triangle.empty());
+
+    // Instance 0 has no triangle and is not in the Embree scene; the hit names instance 1.
+    wc::EmbreeDevice device;
+    const wc::EmbreeScene rtc(device, shading);
+    RTCRayHit rh{};
+    rh.ray.org_x = 1.5f, rh.ray.org_y = 1.5f, rh.ray.org_z = 0.0f;
+    rh.ray.dir_z = -1.0f;
+    rh.ray.tfar = std::numeric_limits<float>::infinity();
+    rh.ray.mask = 0xffffffffu;
+    rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+    RTCIntersectContext context;
+    rtcInitIntersectContext(&context);
+    rtcIntersect1(rtc.get(), &context, &rh);
+    device.check("tracing the test ray");
+    REQUIRE(rh.hit.geomID == 1);
+    CHECK(rh.hit.primID == 0);
+    CHECK(std::fabs(rh.ray.tfar - 3.0f) < 1e-5f);
 }
