@@ -229,6 +229,13 @@ std::string summary(const Frame& f, double t, double ms) {
 
 }  // namespace
 
+void add_render_options(CLI::App& command, RenderOptions& o) {
+    add_scene_options(command, o.scene);
+    command.add_option("--time", o.time, "Wet animation time t (default: the scene's, else 0.3)");
+    command.add_option("--out", o.out, "8-bit sRGB image (PNG)")->capture_default_str();
+    command.add_option("--linear-out", o.linear_out, "Linear float image (EXR)");
+}
+
 int run_render(const RenderOptions& o) {
     if (o.time) check_time("--time", *o.time);
     // Refuse unwritable outputs before any work or any folder is made.
@@ -247,6 +254,16 @@ int run_render(const RenderOptions& o) {
     std::printf("%s: %s\n", written.empty() ? "rendered (no file written)" : ("wrote " + written).c_str(),
                 summary(frame, p.settings.time, ms).c_str());
     return 0;
+}
+
+void add_animate_options(CLI::App& command, AnimateOptions& o) {
+    add_scene_options(command, o.scene);
+    command.add_option("--from", o.from, "Time of the first frame")->required();
+    command.add_option("--to", o.to, "Time of the last frame")->required();
+    command.add_option("--frames", o.frames, "Number of frames in the whole sequence")->required();
+    command.add_option("--out-dir", o.out_dir, "Folder for frame_NNNN.png")->required();
+    command.add_option("--first", o.first, "First frame index to render (sharding)");
+    command.add_option("--last", o.last, "Last frame index to render, inclusive (sharding)");
 }
 
 int run_animate(const AnimateOptions& o) {
@@ -286,6 +303,14 @@ int run_animate(const AnimateOptions& o) {
     if (tty) std::fprintf(stderr, "\n");
     std::printf("wrote %d frames (%d..%d of %d) to %s\n", count, first, last, o.frames, o.out_dir.c_str());
     return 0;
+}
+
+void add_bench_options(CLI::App& command, BenchOptions& o) {
+    add_scene_options(command, o.scene);
+    command.add_option("--time", o.time, "Wet animation time t (default: the scene's, else 0.3)");
+    command.add_option("--frames", o.frames, "Timed frames")->capture_default_str();
+    command.add_option("--warmup", o.warmup, "Untimed frames first")->capture_default_str();
+    command.add_flag("--stages", o.stages, "Also print per-stage medians");
 }
 
 int run_bench(const BenchOptions& o) {
@@ -361,6 +386,13 @@ bool parse_csv_numbers(const std::string& line, double* values, int expected) {
 
 }  // namespace
 
+void add_eval_options(CLI::App& command, EvalOptions& o) {
+    command.add_option("--set", o.set, "Override a wet parameter, NAME=VALUE (vectors: a,b,c)");
+    command.add_option("--precision", o.precision, "float (the renderer's path) or double (reference)")
+        ->check(CLI::IsMember({"float", "double"}))
+        ->capture_default_str();
+}
+
 int run_eval(const EvalOptions& o) {
     WetParams params;
     for (const std::string& a : o.set) {
@@ -411,13 +443,10 @@ int run_eval(const EvalOptions& o) {
     return 0;
 }
 
-void add_bake_probe_command(CLI::App& app, BakeProbeOptions& o) {
-    CLI::App* cmd = app.add_subcommand(
-        "bake-probe", "Bake the reflection probes the frame's camera needs (Embree ray casting) into a folder");
-    add_scene_options(*cmd, o.scene);
-    cmd->add_option("--out", o.out, "Folder for probes.json and probe<i>/ (probe.json, level<L>_<face>.exr)")->required();
-    cmd->add_option("--time", o.time, "Wet animation time at which the bake evaluates the wet material (default: the scene's, else 0.3)");
-    o.command = cmd;
+void add_bake_probe_options(CLI::App& command, BakeProbeOptions& o) {
+    add_scene_options(command, o.scene);
+    command.add_option("--out", o.out, "Folder for probes.json and probe<i>/ (probe.json, level<L>_<face>.exr)")->required();
+    command.add_option("--time", o.time, "Wet animation time at which the bake evaluates the wet material (default: the scene's, else 0.3)");
 }
 
 int run_bake_probe(const BakeProbeOptions& o) {

@@ -89,6 +89,12 @@ struct EvalOptions {
     std::string precision = "float";
 };
 
+// Each command adds its options to its CLI11 subcommand (apps/command_registry.cpp names the
+// commands and makes the subcommands) and runs once they are parsed.
+void add_render_options(CLI::App& command, RenderOptions& options);
+void add_animate_options(CLI::App& command, AnimateOptions& options);
+void add_eval_options(CLI::App& command, EvalOptions& options);
+void add_bench_options(CLI::App& command, BenchOptions& options);
 int run_render(const RenderOptions& options);
 int run_animate(const AnimateOptions& options);
 int run_eval(const EvalOptions& options);
@@ -100,13 +106,12 @@ struct BakeProbeOptions {
     SceneOptions scene;
     std::optional<double> time;
     std::string out;
-    CLI::App* command = nullptr;  // set by add_bake_probe_command
 };
-void add_bake_probe_command(CLI::App& app, BakeProbeOptions& options);
+void add_bake_probe_options(CLI::App& command, BakeProbeOptions& options);
 int run_bake_probe(const BakeProbeOptions& options);
 
 // wetcloth reference / wetcloth compare (apps/reference_command.cpp): the reference renderer
-// and the error metrics of speed against error (issue 6).
+// and the error metrics of speed against error.
 struct ReferenceOptions {
     SceneOptions scene;
     std::optional<double> time;
@@ -114,20 +119,18 @@ struct ReferenceOptions {
     bool no_jitter = false;
     std::string out = "reference.png";
     std::string linear_out;
-    CLI::App* command = nullptr;  // set by add_reference_command
 };
 struct CompareOptions {
     std::string a, b;
     bool json = false;
-    CLI::App* command = nullptr;  // set by add_compare_command
 };
-void add_reference_command(CLI::App& app, ReferenceOptions& options);
-void add_compare_command(CLI::App& app, CompareOptions& options);
+void add_reference_options(CLI::App& command, ReferenceOptions& options);
+void add_compare_options(CLI::App& command, CompareOptions& options);
 int run_reference(const ReferenceOptions& options);
 int run_compare(const CompareOptions& options);
 
 // wetcloth profile (apps/profile_command.cpp): per-stage costs, counters, a cost heatmap and
-// the device budget verdicts (engine/profile.h).
+// the device budget verdicts (engine/profile/).
 struct ProfileOptions {
     SceneOptions scene;
     std::optional<double> time;
@@ -136,9 +139,8 @@ struct ProfileOptions {
     int frames = 5;
     std::string heatmap = "time";
     std::optional<double> core_factor, host_ghz;
-    CLI::App* command = nullptr;  // set by add_profile_command
 };
-void add_profile_command(CLI::App& app, ProfileOptions& options);
+void add_profile_options(CLI::App& command, ProfileOptions& options);
 int run_profile(const ProfileOptions& options);
 
 }  // namespace wc::app

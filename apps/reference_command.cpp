@@ -1,5 +1,5 @@
 // wetcloth reference / wetcloth compare: the reference renderer and the error metrics
-// (engine/reference.h, engine/image_compare.h).
+// (engine/reference/reference.h, engine/image/image_compare.h).
 #include "apps/commands.h"
 
 #include "engine/core/error.h"
@@ -19,25 +19,19 @@
 
 namespace wc::app {
 
-void add_reference_command(CLI::App& app, ReferenceOptions& o) {
-    CLI::App* cmd = app.add_subcommand(
-        "reference", "Render the reference image: ray cast (Embree), double precision, N x N samples per pixel");
-    add_scene_options(*cmd, o.scene);
-    cmd->add_option("--time", o.time, "Wet animation time t (default: the scene's, else 0.3)");
-    cmd->add_option("--spp", o.spp, "N: N x N stratified samples per pixel (1..64)")->capture_default_str();
-    cmd->add_flag("--no-jitter", o.no_jitter, "Samples at the strata centres (N = 1: the pixel centre)");
-    cmd->add_option("--out", o.out, "8-bit sRGB image (PNG)")->capture_default_str();
-    cmd->add_option("--linear-out", o.linear_out, "Linear float image (EXR)");
-    o.command = cmd;
+void add_reference_options(CLI::App& cmd, ReferenceOptions& o) {
+    add_scene_options(cmd, o.scene);
+    cmd.add_option("--time", o.time, "Wet animation time t (default: the scene's, else 0.3)");
+    cmd.add_option("--spp", o.spp, "N: N x N stratified samples per pixel (1..64)")->capture_default_str();
+    cmd.add_flag("--no-jitter", o.no_jitter, "Samples at the strata centres (N = 1: the pixel centre)");
+    cmd.add_option("--out", o.out, "8-bit sRGB image (PNG)")->capture_default_str();
+    cmd.add_option("--linear-out", o.linear_out, "Linear float image (EXR)");
 }
 
-void add_compare_command(CLI::App& app, CompareOptions& o) {
-    CLI::App* cmd = app.add_subcommand(
-        "compare", "Error metrics between two images: rms, psnr (8-bit sRGB, peak 255), max, ssim");
-    cmd->add_option("a", o.a, "First image (PNG: sRGB; EXR: linear)")->required();
-    cmd->add_option("b", o.b, "Second image, same size")->required();
-    cmd->add_flag("--json", o.json, "Print one JSON object instead of NAME=VALUE pairs");
-    o.command = cmd;
+void add_compare_options(CLI::App& cmd, CompareOptions& o) {
+    cmd.add_option("a", o.a, "First image (PNG: sRGB; EXR: linear)")->required();
+    cmd.add_option("b", o.b, "Second image, same size")->required();
+    cmd.add_flag("--json", o.json, "Print one JSON object instead of NAME=VALUE pairs");
 }
 
 int run_reference(const ReferenceOptions& o) {
