@@ -24,9 +24,8 @@ target_link_libraries(wetcloth_material PUBLIC glm::glm PRIVATE $<BUILD_INTERFAC
 # The public headers carry no Highway types: consumers need only its link dependency.
 target_link_libraries(wetcloth_material PRIVATE hwy::hwy)
 
-install(TARGETS wetcloth_material EXPORT wetclothTargets
-  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
-  INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+# (The include directory reaches consumers through the INSTALL_INTERFACE above.)
+install(TARGETS wetcloth_material EXPORT wetclothTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(FILES ${WETCLOTH_MATERIAL_HEADERS} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/wetcloth/material)
 install(EXPORT wetclothTargets NAMESPACE wetcloth:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/wetcloth)
 include(CMakePackageConfigHelpers)

@@ -52,3 +52,10 @@ if(NOT TARGET wetcloth_hard_corpus)
 endif()
 target_link_libraries(wetcloth_engine_tests PRIVATE wetcloth_hard_corpus)
 add_dependencies(wetcloth_engine_tests wetcloth)
+
+# The installed material package (tests/package/): install this build into a fresh prefix, build
+# examples/material_consumer against it, and compare its output with `wetcloth eval`'s.
+add_test(NAME "package: the installed material builds a consumer that prints what eval prints"
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/package/check_installed_material.sh ${CMAKE_BINARY_DIR}
+    ${PROJECT_SOURCE_DIR} $<TARGET_FILE:wetcloth> ${CMAKE_CURRENT_BINARY_DIR}/package ${CMAKE_CXX_COMPILER}
+    "${CMAKE_CXX_FLAGS}" "${CMAKE_EXE_LINKER_FLAGS}")
