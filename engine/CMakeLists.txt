@@ -6,8 +6,8 @@ set(WETCLOTH_ENGINE_SOURCES
   core/fs_guard.cpp core/staged_file.cpp core/text.cpp core/json_fields.cpp
   # scene: the in-memory scene, textures, the built-in scene
   scene/scene.cpp scene/texture.cpp scene/default_scene.cpp
-  # gltf: the glTF 2.0 loader
-  gltf/gltf_loader.cpp
+  # gltf: the glTF 2.0 loader, one file per section in the order they run (gltf_loader.cpp)
+  gltf/gltf_loader.cpp gltf/prescan.cpp gltf/tinygltf_io.cpp gltf/nodes.cpp gltf/accessors.cpp gltf/materials.cpp gltf/meshes.cpp gltf/traversal.cpp
   # raster: clip, setup, tile raster, gather, resolve (each kernel beside its reference)
   raster/clip.cpp raster/raster.cpp raster/tile_kernels.cpp raster/tile_kernels_reference.cpp
   # pipeline: the renderer, one file per stage (vertex -> triangle setup and binning -> tile stage -> shading)
