@@ -40,7 +40,9 @@ struct CoreBenchOptions {
 };
 
 void add_core_bench_options(CLI::App& command, CoreBenchOptions& o) {
-    command.add_option("--reps", o.reps, "Runs per figure (medians)")->check(CLI::Range(1, 1000))->capture_default_str();
+    command.add_option("--reps", o.reps, "Runs per figure (medians)")
+        ->check(CLI::Range(1, 1000))
+        ->capture_default_str();
 }
 
 int run_core_bench(const CoreBenchOptions& o) { return run_bench_cores(o.reps, stdout); }

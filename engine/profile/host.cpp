@@ -37,7 +37,8 @@ std::vector<std::pair<std::string, std::string>> cpuinfo_fields(const std::strin
     std::string line;
     while (std::getline(in, line)) {
         const size_t colon = line.find(':');
-        if (colon != std::string::npos) fields.emplace_back(trimmed(line.substr(0, colon)), trimmed(line.substr(colon + 1)));
+        if (colon == std::string::npos) continue;
+        fields.emplace_back(trimmed(line.substr(0, colon)), trimmed(line.substr(colon + 1)));
     }
     return fields;
 }
