@@ -1,4 +1,4 @@
-// The reference renderer (engine/reference.h): Embree 3 finds which triangle each primary ray
+// The reference renderer (engine/reference/reference.h): Embree 3 finds which triangle each primary ray
 // sees; the hit is then redone in double (ray-plane intersection, barycentrics), attributes
 // are interpolated in double and the material is evaluated in double
 // (material/reference_shade.h). Nothing here shares code with the rasterizer except the
@@ -88,6 +88,7 @@ glm::dvec3 ray_direction(const RayCamera& c, double sx, double sy) {
     return c.axes * glm::dvec3(ndc_x / c.p00, ndc_y / c.p11, -1.0);
 }
 
+// Embree's float ray from the camera along dir, between the near and far planes.
 RTCRayHit embree_ray(const RayCamera& c, const glm::dvec3& dir) {
     RTCRayHit rh;
     rh.ray.org_x = float(c.origin.x), rh.ray.org_y = float(c.origin.y), rh.ray.org_z = float(c.origin.z);
