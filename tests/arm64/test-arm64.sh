@@ -52,14 +52,8 @@ qemu=(qemu-aarch64 -L /usr/aarch64-linux-gnu)
 readelf -h "$build/wetcloth_material_tests" 2>/dev/null | grep -q "AArch64" ||
   { echo "[arm64] $build/wetcloth_material_tests is not an aarch64 executable" >&2; exit 1; }
 
-# Two test cases that do not apply under emulation on Arm (until tests/ says so itself):
-# - "on AVX-512 targets ... even for zeros" picks its targets by vector_bits == 512, which
-#   512-bit SVE also has; only the AVX-512 kernels promise a zero's sign (docs/wet-material.md,
-#   "Signed zeros"), and every target's noise is checked with == by the other noise tests;
-# - "probe prefilter ... is fast" bounds CPU time, which emulation multiplies (about 2.5 s
-#   here against its 1 s bound), and so does the hidden "probe lighting timing" case.
-# (Catch v2 test specs: a space is AND, a comma OR, quotes keep a name with spaces whole.)
-excluded='~"on AVX-512 targets*" ~"probe prefilter of a 128 base*" ~"probe lighting timing*"'
+# The hidden "probe lighting timing" case is a benchmark (tag [.probe_bench]), never run here.
+excluded='~"probe lighting timing*"'
 # The other vector lengths run the tests that loop over the targets (the per-target
 # bit-exactness tests), not the scalar-only ones again.
 per_target=""

@@ -5,6 +5,8 @@
 // double path.
 #include <catch2/catch.hpp>
 
+#include <string_view>
+
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -271,7 +273,8 @@ TEST_CASE("on AVX-512 targets noise3_batch_simd gives the reference's bits even 
     for (float v : ref) zeros += v == 0.0f;
     CHECK(zeros > 1000);  // lattice points and planes: many zero results to compare signs on
     for (const wc::SimdTarget& t : wc::supported_simd_targets()) {
-        if (t.vector_bits != 512) continue;
+        // AVX3 and AVX3_DL only: 512-bit SVE vectors run the generic path, with no such promise.
+        if (std::string_view(t.name).rfind("AVX3", 0) != 0) continue;
         const wc::ScopedSimdTarget scope(t);
         INFO("target " << t.name);
         std::vector<float> out(p.size());

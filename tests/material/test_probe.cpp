@@ -236,17 +236,16 @@ TEST_CASE("probe prefilter level 0 is the base and R 0 samples it exactly", "[pr
     CHECK(spread(pre.levels[2]) < spread(pre.levels[1]));
 }
 
-TEST_CASE("probe prefilter of a 128 base with 6 levels and 64 samples is fast", "[probe]") {
+TEST_CASE("probe prefilter of a 128 base with 6 levels and 64 samples gives 6 finite levels", "[probe]") {
     const wc::CubeLevel base = level_from(128, [](glm::vec3 d) { return glm::vec3(d.x + 1.0f, d.y * d.y, 0.5f); });
-    // Process CPU time, not wall time: the suite runs on shared, loaded machines, and the
-    // prefilter is single-threaded. Measured about 125 ms (Release, EPYC, -O2 AVX-512 host).
+    // The time is reported, not asserted: speed goals are benchmarks' business, and the suite
+    // also runs under sanitizers and emulation. About 125 ms CPU (Release, EPYC, AVX-512 host).
     const std::clock_t c0 = std::clock();
     const wc::CubeMap pre = wc::prefilter_ggx(base, wc::prefilter_levels_for_size(128), 64);
     const double seconds = double(std::clock() - c0) / CLOCKS_PER_SEC;
     WARN("prefilter_ggx 128 px, 6 levels, 64 samples: " << seconds * 1e3 << " ms CPU");
     CHECK(pre.levels.size() == 6);
     CHECK(pre.levels[5].size == 4);
-    CHECK(seconds < 1.0);
     for (const wc::CubeLevel& l : pre.levels)
         for (const auto& f : l.face)
             for (float x : f) REQUIRE(std::isfinite(x));
