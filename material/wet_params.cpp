@@ -132,6 +132,7 @@ std::optional<float> parse_component(std::string_view text) {
 const std::vector<std::string_view>& wet_param_names() {
     static const std::vector<std::string_view> names = [] {
         std::vector<std::string_view> list;
+        list.reserve(std::size(kFields));
         for (const Field& field : kFields) list.push_back(field.name);
         return list;
     }();
