@@ -16,4 +16,9 @@ endif()
 # compiled for the same target list; Highway 1.0.3 adds AVX3_DL (VBMI byte permutes) only on
 # request.
 target_compile_definitions(wetcloth_options INTERFACE HWY_WANT_AVX3_DL=1)
+# On Arm, Highway 1.0.3 otherwise drops every target below the NEON baseline, SCALAR included:
+# the kernels' scalar fallback and the tests that force it need it compiled (as on x86).
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "aarch64|arm64")
+  target_compile_definitions(wetcloth_options INTERFACE HWY_COMPILE_ALL_ATTAINABLE)
+endif()
 target_include_directories(wetcloth_options INTERFACE ${PROJECT_SOURCE_DIR})
