@@ -22,7 +22,7 @@ struct AnalyticLighting {
     glm::vec3 ambient_radiance{0.0f};
 };
 
-// Quality options of the material (issue 6), each measurable; default: neither, today's bits.
+// Quality options of the material (speed against error), each measurable; default: neither, today's bits.
 struct ShadeQuality {
     // V_SmithGGXCorrelated_Fast instead of the exact V (brdf.h: within [1/sqrt(2), 1] of it).
     bool fast_smith = false;

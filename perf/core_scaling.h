@@ -1,5 +1,5 @@
 // What two threads can get from this machine's two cores, behind `wetcloth bench-cores`
-// (issue 3's 2-thread speed-up goal): the frame's own scaling is only comparable with this.
+// (the 2-thread speed-up goal, perf/README "Threads"): the frame's own scaling is only comparable with this.
 #pragma once
 
 #include <cstdio>

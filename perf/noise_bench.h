@@ -1,4 +1,4 @@
-// The noise benchmark behind `wetcloth bench-noise [--points N]` (issue 4): ns per sample of
+// The noise benchmark behind `wetcloth bench-noise [--points N]`: ns per sample of
 // the SIMD noise kernels on every instruction-set target this CPU runs.
 #pragma once
 

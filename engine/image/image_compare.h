@@ -1,5 +1,5 @@
-// Error metrics between two images of the same size: the "error" axis of speed against error
-// (issue 6). Every metric is computed on the 8-bit sRGB-encoded images, the form a frame is
+// Error metrics between two images of the same size: the "error" axis of speed against error.
+// Every metric is computed on the 8-bit sRGB-encoded images, the form a frame is
 // shown and stored in (engine/image_io.h: exact sRGB curve, clamped, rounded), the same
 // convention as the llvmpipe cross-check (tests/engine/test_render.cpp):
 //

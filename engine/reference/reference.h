@@ -1,4 +1,4 @@
-// The reference renderer: the "speed against error" yardstick (issue 6). Independent of the
+// The reference renderer: the "speed against error" yardstick. Independent of the
 // rasterizer: primary visibility by ray casting (Embree 3), every term of the wet material
 // evaluated exactly in double at every sample (material/reference_shade.h), N x N stratified
 // samples per pixel averaged with a box filter. Slow by design.

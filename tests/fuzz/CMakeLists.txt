@@ -1,4 +1,4 @@
-# libFuzzer targets (issue 7, README "Fuzzing"). Configured with -DWETCLOTH_FUZZ=ON and clang
+# libFuzzer targets (docs/testing.md, "Fuzzing"). Configured with -DWETCLOTH_FUZZ=ON and clang
 # (Debian: clang-14 + libclang-rt-14-dev); everything the targets link is built with ASan, UBSan
 # (aborting on the first report) and libFuzzer's coverage instrumentation.
 #   wetcloth_fuzz_scene  bytes -> a .gltf/.glb in a private folder -> load_gltf -> 16x16 frame

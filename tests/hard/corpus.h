@@ -1,4 +1,4 @@
-// The malformed-scene corpus of issue 7, written by code (never hand-copied files): a table of
+// The malformed-scene corpus, written by code (never hand-copied files): a table of
 // hostile cases, each a set of files and the problem its error must name, plus a few small valid
 // scenes (the seeds of the scene fuzzer). Used by tests/engine/test_hard_corpus.cpp and by the
 // wetcloth_corpus tool, which writes the whole corpus into a folder (README "Fuzzing").

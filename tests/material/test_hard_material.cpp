@@ -1,4 +1,4 @@
-// Hard cases of the material (issue 7): every clamp of the model at its edge, the BRDF over a
+// Hard cases of the material: every clamp of the model at its edge, the BRDF over a
 // grid of grazing and degenerate directions against its analytic bound, every wet parameter at
 // the ends of its range, times from 0 to 1e9 (float path against the double path, in value and
 // in small steps), and noise coordinates up to 1e5. Nothing may be NaN, infinite, negative or

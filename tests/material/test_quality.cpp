@@ -1,4 +1,4 @@
-// The material's quality options (issue 6, shade.h ShadeQuality): the fast Smith-GGX V
+// The material's quality options (shade.h ShadeQuality): the fast Smith-GGX V
 // against the exact one (a bound proved in brdf.h, measured on a grid, and the radiance it
 // gives), the mask's edge filtered over the pixel footprint (its range, its hard-step cases,
 // and its error against a supersampled hard mask on a strip across prints), SIMD against the

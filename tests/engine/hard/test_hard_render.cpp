@@ -1,4 +1,4 @@
-// Hard cases of the whole frame (issue 7), with scenes built in code: degenerate, sliver,
+// Hard cases of the whole frame, with scenes built in code: degenerate, sliver,
 // sub-pixel and huge triangles, triangles crossing the near plane, behind the camera and with
 // vertices at w ~ 0, zero and non-unit normals, NaN and infinite positions, extreme cameras,
 // every wet parameter at its edges, times up to 1e9, and output sizes from 1x1 to the
