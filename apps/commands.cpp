@@ -2,6 +2,7 @@
 #include "apps/wet_options.h"
 
 #include "engine/core/error.h"
+#include "engine/gltf/gltf_loader.h"
 #include "engine/image/image_io.h"
 #include "engine/pipeline/pipeline.h"
 #include "engine/probe/probe.h"

@@ -25,6 +25,7 @@
 // nodes.cpp (the node graph and world matrices), materials.cpp (materials and base colour
 // textures), traversal.cpp (the scene's nodes: instances, camera, lights, probes, extras), which
 // builds meshes.cpp's primitives through accessors.cpp. loader_internal.h declares them.
+#include "engine/gltf/gltf_loader.h"
 #include "engine/gltf/loader_internal.h"
 
 #include "engine/core/error.h"

@@ -98,10 +98,6 @@ struct Scene {
     Bounds world_bounds() const;
 };
 
-// Loads a .gltf or .glb file. Throws wc::Error("<path>: <problem>") on any bad input.
-// Buffer and image URIs may only name files at or below the scene's folder, or data: URIs.
-Scene load_gltf(const std::string& path);
-
 // The built-in default scene (no files): cloth draped on a form, a ground, a sun and ambient.
 // `cloth_quads` sets the cloth grid's quads per side (the same shape at any tessellation, for
 // the triangle-count scaling benchmark); 1..kMaxClothQuads, else wc::Error.

@@ -5,6 +5,7 @@
 // other than wc::Error, an error that is not one line starting with the file's path, or a
 // non-finite pixel.
 #include "engine/core/error.h"
+#include "engine/gltf/gltf_loader.h"
 #include "engine/pipeline/pipeline.h"
 #include "engine/scene/scene.h"
 #include "tests/hard/corpus.h"

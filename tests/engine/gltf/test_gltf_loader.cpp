@@ -2,6 +2,7 @@
 // (valid ones for each feature, hostile ones for each refusal), the built-in scene and the
 // automatic framing.
 #include "engine/core/error.h"
+#include "engine/gltf/gltf_loader.h"
 #include "engine/scene/scene.h"
 #include "tests/support.h"
 

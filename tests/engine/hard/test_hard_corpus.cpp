@@ -7,6 +7,7 @@
 // stress cases load and render. tests/engine/test_scene.cpp holds the hand-written hostile
 // cases this table adds to.
 #include "engine/core/error.h"
+#include "engine/gltf/gltf_loader.h"
 #include "engine/pipeline/pipeline.h"
 #include "engine/scene/scene.h"
 #include "tests/hard/corpus.h"

@@ -1,5 +1,6 @@
 // Whole-frame tests: the bench scene's wet share grows with t, wet pixels are darker, frames are
 // identical for any thread count, and the frame matches the independent llvmpipe peer.
+#include "engine/gltf/gltf_loader.h"
 #include "engine/image/image_io.h"
 #include "engine/pipeline/pipeline.h"
 #include "engine/scene/scene.h"

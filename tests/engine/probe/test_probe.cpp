@@ -3,6 +3,7 @@
 // refusals, Embree errors, determinism, placement and the glTF probe nodes.
 #include "engine/raytrace/embree_device.h"
 #include "engine/core/error.h"
+#include "engine/gltf/gltf_loader.h"
 #include "engine/image/image_io.h"
 #include "engine/pipeline/pipeline.h"
 #include "engine/probe/probe.h"

@@ -1,5 +1,6 @@
 // The SIMD tile kernels against their scalar references, on every SIMD target this machine
 // runs: visibility (depth and ids) and gathered batches must be bit-identical.
+#include "engine/gltf/gltf_loader.h"
 #include "engine/image/image_io.h"
 #include "engine/pipeline/pipeline.h"
 #include "engine/scene/scene.h"
