@@ -2,7 +2,7 @@
 // addressing and filtering, the GGX-prefiltered mip chain, SH9 irradiance, the split-sum
 // environment BRDF and the per-pixel probe lighting of a shading batch. Plain arrays and GLM
 // only: a device build copies this with the rest of material/ and loads baked probes; the
-// baking half (Embree) lives in engine/probe.h.
+// baking half (Embree) lives in engine/probe/probe.h.
 #pragma once
 
 #include <glm/vec2.hpp>

@@ -1,5 +1,5 @@
 // The wet material entirely in double precision, one point at a time: the reference renderer's
-// shading (engine/reference.h). Same model and clamps as brdf.h / shade.h (spec 2.1-2.3 and
+// shading (engine/reference/reference.h). Same model and clamps as brdf.h / shade.h (spec 2.1-2.3 and
 // the "analytic" lighting), without float rounding or any of the float path's shortcuts.
 #pragma once
 

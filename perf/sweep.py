@@ -7,7 +7,7 @@ output folder. Then, for every configuration in CONFIGS (a name and extra comman
 arguments for `wetcloth render` / `wetcloth bench`), the script times frames with
 `wetcloth bench` (median over --frames after --warmup), renders the image with `wetcloth render`
 and compares it with the reference with `wetcloth compare --json` (PSNR on the 8-bit sRGB values
-with peak 255, SSIM on their luma; see engine/image_compare.h).
+with peak 255, SSIM on their luma; see engine/image/image_compare.h).
 
 Outputs under --out (default perf/results/):
   sweep.csv                       one row per (scene, t, configuration)

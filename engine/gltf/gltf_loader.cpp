@@ -18,7 +18,7 @@
 // - alphaMode is ignored: every material is drawn opaque (a warning says so).
 // - Limits: 1 GiB per file, 2^27 vertices and 2^27 indices in the whole scene, node depth 256,
 //   images up to 16384 pixels a side and 16 Mpx.
-// - File access is confined to the scene file's folder (engine/fs_guard.h).
+// - File access is confined to the scene file's folder (engine/core/fs_guard.h).
 //
 // The loader runs in this order, one section per file: prescan.cpp (the bytes and the JSON,
 // checked before tinygltf sees them), tinygltf_io.cpp (tinygltf behind the folder guard),

@@ -1,4 +1,4 @@
-// Error metrics between two images (engine/image_compare.h).
+// Error metrics between two images (engine/image/image_compare.h).
 #include "engine/image/image_compare.h"
 
 #include "engine/core/error.h"

@@ -1,6 +1,6 @@
 // Error metrics between two images of the same size: the "error" axis of speed against error.
 // Every metric is computed on the 8-bit sRGB-encoded images, the form a frame is
-// shown and stored in (engine/image_io.h: exact sRGB curve, clamped, rounded), the same
+// shown and stored in (engine/image/image_io.h: exact sRGB curve, clamped, rounded), the same
 // convention as the llvmpipe cross-check (tests/engine/test_render.cpp):
 //
 // - rms, max, mean: ImageBufAlgo::compare (OpenImageIO) over R, G, B of every pixel, with the

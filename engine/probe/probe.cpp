@@ -1,4 +1,4 @@
-// Reflection probes, the baking half (engine/probe.h): environment, placement, the Embree
+// Reflection probes, the baking half (engine/probe/probe.h): environment, placement, the Embree
 // scene, ray-cast capture with the wet material evaluated at each hit, and the probe folder.
 #include "engine/probe/probe.h"
 

@@ -1,4 +1,4 @@
-// Scalar references of the tile kernels (the readable spec). engine/tile_kernels.cpp holds the
+// Scalar references of the tile kernels (the readable spec). engine/raster/tile_kernels.cpp holds the
 // Highway versions, which evaluate the same float formulas in the same order.
 #include "engine/raster/tile_kernels.h"
 #include "engine/raster/tile_kernels_internal.h"

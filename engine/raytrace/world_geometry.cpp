@@ -38,7 +38,7 @@ bool usable_vertex(const WorldInstance<Real>& w, uint32_t k, VertexRule rule) {
            std::isfinite(mesh.uvs[k].x) && std::isfinite(mesh.uvs[k].y);
 }
 
-// The rasterizer's vertex stage (pipeline.cpp) in Real: world = the instance's matrix, or the
+// The rasterizer's vertex stage (engine/pipeline/front_end.cpp) in Real: world = the instance's matrix, or the
 // identity for a posed skinned mesh; normals through scene.h's normal_matrix.
 template <typename Real>
 WorldInstance<Real> world_instance(const Scene& scene, size_t index, VertexRule rule) {

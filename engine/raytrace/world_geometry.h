@@ -20,7 +20,7 @@ namespace wc {
 // What makes a vertex unusable, so that its triangles are left out. Position: a world position
 // that is non-finite or past float's range (Embree cannot hold it). Shading: that, or a
 // non-finite world normal, object-space position or uv, as the rasterizer's vertex stage drops
-// them (pipeline.cpp) and the reference must see what the rasterizer draws.
+// them (engine/pipeline/front_end.cpp) and the reference must see what the rasterizer draws.
 enum class VertexRule { Position, Shading };
 
 // One instance in world space, in Real (float or double).

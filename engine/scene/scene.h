@@ -93,7 +93,7 @@ struct Scene {
     glm::vec3 ambient_radiance{0.0f};  // scene extras.ambient_radiance
     float exposure = 1.0f;             // scene extras.exposure
     std::optional<double> time;        // extras.wet_cloth.time of the first wet material
-    std::vector<ProbeNode> probes;     // reflection probe nodes (engine/probe.h places defaults)
+    std::vector<ProbeNode> probes;     // reflection probe nodes (engine/probe/probe.h places defaults)
 
     Bounds world_bounds() const;
 };

@@ -47,7 +47,7 @@ TEST_CASE("render with an unwritable --out format creates no folder") {
     CHECK(entries(dir).empty());
 }
 
-// engine/image_io.cpp write_atomically: when the rename onto the target failed, `ec` was reused
+// engine/image/image_io.cpp write_atomically: when the rename onto the target failed, `ec` was reused
 // by fs::remove(tmp, ec) before ec.message() was read, so the reason printed was "(Success)":
 //   mkdir D/o.png; wetcloth render --size 16x16 --out D/o.png
 //   -> "wetcloth: D/o.png: cannot write image (Success)"
@@ -68,8 +68,8 @@ TEST_CASE("render onto an existing folder names the real reason") {
     CHECK(!contains(r.out, "Success"));
 }
 
-// engine/profile.cpp's rename_into_place had the same reuse of `ec` (its own copy of the staged
-// write, now engine/staged_file.cpp):
+// engine/profile/profile.cpp's rename_into_place had the same reuse of `ec` (its own copy of the staged
+// write, now engine/core/staged_file.cpp):
 //   mkdir D/report.json; wetcloth profile --size 16x16 --out D
 //   -> "wetcloth: D/report.json: cannot write file (Success)"
 TEST_CASE("profile onto a report.json folder names the real reason") {
@@ -129,7 +129,7 @@ TEST_CASE("error messages stay on one line when the input holds a newline") {
 }
 
 // Found after 24ba54d, fixed with a clash check in run_render and unique temporary names.
-// --out and --linear-out naming one file. engine/image_io.cpp StagedImage derives its temporary
+// --out and --linear-out naming one file. engine/image/image_io.cpp StagedImage derives its temporary
 // name from the target path alone (".<stem>.tmp<pid><ext>"), so apps/commands.cpp run_render
 // stages both images into the same temporary file: the EXR data overwrites the staged PNG, the
 // first commit() renames it onto the target, and the second commit() fails:

@@ -1,4 +1,4 @@
-// Error metrics (engine/image_compare.h) on cases with known answers.
+// Error metrics (engine/image/image_compare.h) on cases with known answers.
 #include "engine/image/image_compare.h"
 #include "engine/image/image_io.h"
 #include "tests/support.h"

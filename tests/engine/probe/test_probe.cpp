@@ -1,4 +1,4 @@
-// Reflection probes, the baking half (engine/probe.h): the sky capture, a closed box of known
+// Reflection probes, the baking half (engine/probe/probe.h): the sky capture, a closed box of known
 // radiance, rays towards known objects and shadows, the probe folder round trip and its
 // refusals, Embree errors, determinism, placement and the glTF probe nodes.
 #include "engine/raytrace/embree_device.h"

@@ -1,4 +1,4 @@
-// The reference renderer (engine/reference.h): finite and deterministic, the same frame as the
+// The reference renderer (engine/reference/reference.h): finite and deterministic, the same frame as the
 // rasterizer where both sample the same points, a high PSNR against the rasterizer on the
 // built-in scene, and the mask it computes equal to the spec's double M at known points.
 #include "engine/image/image_compare.h"
