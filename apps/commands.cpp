@@ -29,8 +29,9 @@ void add_scene_options(CLI::App& command, SceneOptions& o) {
     command.add_option("scene", o.path, "glTF 2.0 scene (.gltf or .glb); none: the built-in scene");
     command.add_option("--size", o.size, "Image size WxH")->capture_default_str();
     command.add_option("--threads", o.threads, "Worker threads (0: all cores)")->capture_default_str();
-    command.add_option("--mode", o.mode,
-                       "Shading mode: analytic (spec), wetmask (debug view of M) or probe (reflection probes)")
+    command
+        .add_option("--mode", o.mode,
+                    "Shading mode: analytic (spec), wetmask (debug view of M) or probe (reflection probes)")
         ->capture_default_str();
     command.add_option("--kernels", o.kernels, "Per-pixel kernels: simd (default) or reference (plain scalar spec)")
         ->capture_default_str();
@@ -39,17 +40,22 @@ void add_scene_options(CLI::App& command, SceneOptions& o) {
     command.add_option("--wet", o.wet, "Make the named material wet (\"all\": every material); repeatable");
     command.add_option("--env", o.env,
                        "Probe mode: equirectangular HDR environment for the probe bake (default: a procedural sky)");
-    command.add_option("--probe-size", o.probe_size, "Probe mode: texels per cube face edge of the bake (4..2048, default 128)");
-    command.add_flag("--fast-smith", o.fast_smith, "Quality: the fast Smith-GGX visibility approximation (Hammon 2017)");
+    command.add_option("--probe-size", o.probe_size,
+                       "Probe mode: texels per cube face edge of the bake (4..2048, default 128)");
+    command.add_flag("--fast-smith", o.fast_smith,
+                     "Quality: the fast Smith-GGX visibility approximation (Hammon 2017)");
     command.add_flag("--mask-filter", o.mask_filter, "Quality: filter the print edge over the pixel footprint");
     command.add_flag("--static-per-vertex", o.static_per_vertex,
                      "Quality: the static term n01(F_a p)^f per vertex, interpolated (spec 2.2), not per pixel");
-    command.add_option("--wet-rate", o.wet_rate, "Quality: evaluate the wet mask per pixel (1) or once per 2x2 quad (2)")
+    command
+        .add_option("--wet-rate", o.wet_rate, "Quality: evaluate the wet mask per pixel (1) or once per 2x2 quad (2)")
         ->capture_default_str();
-    command.add_option("--env-brdf", o.env_brdf,
-                       "Probe mode: environment BRDF, split-sum (table) or analytic (Karis 2014 mobile fit)")
+    command
+        .add_option("--env-brdf", o.env_brdf,
+                    "Probe mode: environment BRDF, split-sum (table) or analytic (Karis 2014 mobile fit)")
         ->capture_default_str();
-    command.add_option("--probe", o.probe_dir, "Probe mode: load baked probes from this folder (wetcloth bake-probe) instead of baking");
+    command.add_option("--probe", o.probe_dir,
+                       "Probe mode: load baked probes from this folder (wetcloth bake-probe) instead of baking");
 }
 
 namespace {
@@ -65,14 +71,14 @@ void parse_size(const std::string& text, int& width, int& height) {
     height = h;
 }
 
-
 void apply_quality_options(const SceneOptions& o, RenderSettings& settings) {
     settings.quality.fast_smith = o.fast_smith;
     settings.quality.mask_filter = o.mask_filter;
     if (o.wet_rate != 1 && o.wet_rate != 2) fail("--wet-rate " + std::to_string(o.wet_rate) + ": expected 1 or 2");
     settings.wet_shading_rate = o.wet_rate;
     settings.static_per_vertex = o.static_per_vertex;
-    if (o.static_per_vertex && o.wet_rate != 1) fail("--static-per-vertex applies to the per-pixel mask only (--wet-rate 1)");
+    if (o.static_per_vertex && o.wet_rate != 1)
+        fail("--static-per-vertex applies to the per-pixel mask only (--wet-rate 1)");
     if (o.env_brdf == "split-sum")
         settings.env_brdf = EnvBrdfMode::SplitSum;
     else if (o.env_brdf == "analytic")
@@ -83,11 +89,14 @@ void apply_quality_options(const SceneOptions& o, RenderSettings& settings) {
 
 // --env, --probe-size and --probe apply to probe mode only; --probe loads what those would bake.
 void check_probe_options(const SceneOptions& o, ShadingMode mode) {
-    const char* given = !o.env.empty() ? "--env" : o.probe_size ? "--probe-size" : !o.probe_dir.empty() ? "--probe" : nullptr;
+    const char* given = !o.env.empty()         ? "--env"
+                        : o.probe_size         ? "--probe-size"
+                        : !o.probe_dir.empty() ? "--probe"
+                                               : nullptr;
     if (given && mode != ShadingMode::Probe) fail(std::string(given) + " applies to --mode probe only");
     if (!o.probe_dir.empty() && (!o.env.empty() || o.probe_size))
-        fail(std::string("--probe ") + o.probe_dir + ": loads baked probes, so " + (o.env.empty() ? "--probe-size" : "--env") +
-             " does not apply");
+        fail(std::string("--probe ") + o.probe_dir + ": loads baked probes, so " +
+             (o.env.empty() ? "--probe-size" : "--env") + " does not apply");
     if (o.probe_size && (*o.probe_size < 4 || *o.probe_size > 2048))
         fail("--probe-size " + std::to_string(*o.probe_size) + ": must be 4..2048 texels per face edge");
 }
@@ -155,7 +164,8 @@ Prepared prepare(const SceneOptions& o) {
     p.settings.threads = o.threads;
     if (!parse_shading_mode(o.mode, p.settings.mode))
         fail("--mode " + o.mode + ": expected analytic, wetmask or probe");
-    if (!parse_kernel_path(o.kernels, p.settings.kernels)) fail("--kernels " + o.kernels + ": expected simd or reference");
+    if (!parse_kernel_path(o.kernels, p.settings.kernels))
+        fail("--kernels " + o.kernels + ": expected simd or reference");
     check_probe_options(o, p.settings.mode);
     apply_quality_options(o, p.settings);
     if (!o.env.empty()) {
@@ -216,7 +226,6 @@ namespace {
 void check_time(const char* option, double t) {
     if (!std::isfinite(t) || t < 0.0) fail(std::string(option) + ": time must be a finite number >= 0");
 }
-
 
 std::string summary(const Frame& f, double t, double ms) {
     const FrameCounters& c = f.counters;
@@ -344,7 +353,8 @@ int run_bench(const BenchOptions& o) {
                 "shaded_px=%llu ns_per_shaded_px=%.2f\n",
                 median, sorted.front(), o.frames, p.settings.threads, p.settings.width, p.settings.height,
                 shading_mode_name(p.settings.mode), kernel_path_name(p.settings.kernels),
-                (unsigned long long)c.triangles_in, (unsigned long long)c.shaded_pixels, median * 1e6 / double(std::max<uint64_t>(1, c.shaded_pixels)));
+                (unsigned long long)c.triangles_in, (unsigned long long)c.shaded_pixels,
+                median * 1e6 / double(std::max<uint64_t>(1, c.shaded_pixels)));
     if (o.stages) {
         // Per-stage medians over the timed frames.
         auto med = [&](double FrameTimings::*field) {
@@ -446,13 +456,17 @@ int run_eval(const EvalOptions& o) {
 
 void add_bake_probe_options(CLI::App& command, BakeProbeOptions& o) {
     add_scene_options(command, o.scene);
-    command.add_option("--out", o.out, "Folder for probes.json and probe<i>/ (probe.json, level<L>_<face>.exr)")->required();
-    command.add_option("--time", o.time, "Wet animation time at which the bake evaluates the wet material (default: the scene's, else 0.3)");
+    command.add_option("--out", o.out, "Folder for probes.json and probe<i>/ (probe.json, level<L>_<face>.exr)")
+        ->required();
+    command.add_option(
+        "--time", o.time,
+        "Wet animation time at which the bake evaluates the wet material (default: the scene's, else 0.3)");
 }
 
 int run_bake_probe(const BakeProbeOptions& o) {
     if (o.time) check_time("--time", *o.time);
-    if (!o.scene.probe_dir.empty()) fail("--probe " + o.scene.probe_dir + ": bake-probe bakes probes (--out DIR), it loads none");
+    if (!o.scene.probe_dir.empty())
+        fail("--probe " + o.scene.probe_dir + ": bake-probe bakes probes (--out DIR), it loads none");
     if (o.out.empty()) fail("--out: the output folder name is empty");
     {
         std::error_code ec;

@@ -120,7 +120,8 @@ int run_profile(const ProfileOptions& o) {
 
     std::error_code ec;
     fs::create_directories(o.out, ec);
-    if (ec || !fs::is_directory(o.out)) fail(o.out + ": cannot create the output folder" + (ec ? " (" + ec.message() + ")" : ""));
+    if (ec || !fs::is_directory(o.out))
+        fail(o.out + ": cannot create the output folder" + (ec ? " (" + ec.message() + ")" : ""));
     const std::string report_path = (fs::path(o.out) / "report.json").string();
     const std::string heatmap_path = (fs::path(o.out) / "heatmap.png").string();
     const std::string csv_path = (fs::path(o.out) / "blocks.csv").string();

@@ -61,7 +61,8 @@ int run_reference(const ReferenceOptions& o) {
                 settings.height, settings.time, o.spp, o.spp, stats.total_ms, (unsigned long long)stats.samples,
                 (unsigned long long)stats.hits);
     if (stats.wet_material_hits > 0)
-        std::printf(", wet %.4g%% of cloth samples", 100.0 * double(stats.wet_samples) / double(stats.wet_material_hits));
+        std::printf(", wet %.4g%% of cloth samples",
+                    100.0 * double(stats.wet_samples) / double(stats.wet_material_hits));
     std::printf("\n");
     return 0;
 }

@@ -25,8 +25,7 @@ struct Lobe {
     float n_dot_l;   // max(n.l, 0)
 };
 
-inline Lobe specular_lobe(glm::vec3 n, glm::vec3 v, glm::vec3 l, float roughness, float specular,
-                          bool fast_smith) {
+inline Lobe specular_lobe(glm::vec3 n, glm::vec3 v, glm::vec3 l, float roughness, float specular, bool fast_smith) {
     glm::vec3 h = v + l;
     const float h_length2 = dot3(h, h);
     if (h_length2 > kMinHalfVectorLength2) {
@@ -60,8 +59,7 @@ glm::vec3 wet_dark_color(const WetParams& params, glm::vec3 base_color) {
     const float beta = params.beta;
     const float rest = 1.0f - beta;
     const glm::vec3 a = params.dark_color;
-    return {beta * a.x + rest * base_color.x, beta * a.y + rest * base_color.y,
-            beta * a.z + rest * base_color.z};
+    return {beta * a.x + rest * base_color.x, beta * a.y + rest * base_color.y, beta * a.z + rest * base_color.z};
 }
 
 // Paper 2.3.1-2.3.2: C = (1-M) B + M T, R = (1-M) J + M K, S = (1-M) Y + M Z.
@@ -69,8 +67,7 @@ SurfaceMix wet_surface_mix(const WetParams& params, float M, glm::vec3 base_colo
     const glm::vec3 t = wet_dark_color(params, base_color);
     const float dry = 1.0f - M;
     SurfaceMix mix;
-    mix.color = {dry * base_color.x + M * t.x, dry * base_color.y + M * t.y,
-                 dry * base_color.z + M * t.z};
+    mix.color = {dry * base_color.x + M * t.x, dry * base_color.y + M * t.y, dry * base_color.z + M * t.z};
     mix.roughness = dry * params.roughness_dry + M * params.roughness_wet;
     mix.specular = dry * params.specular_dry + M * params.specular_wet;
     return mix;
@@ -116,18 +113,16 @@ float ggx_alpha(float roughness) {
 }
 
 // Spec 2.3: (k_d C / pi + k_s D_GGX V F) max(n.l, 0).
-glm::vec3 brdf_cos(glm::vec3 n, glm::vec3 v, glm::vec3 l, glm::vec3 color, float roughness,
-                   float specular, float k_d, float k_s, bool fast_smith) {
+glm::vec3 brdf_cos(glm::vec3 n, glm::vec3 v, glm::vec3 l, glm::vec3 color, float roughness, float specular, float k_d,
+                   float k_s, bool fast_smith) {
     const Lobe lobe = specular_lobe(n, v, l, roughness, specular, fast_smith);
     const float spec = k_s * lobe.specular;
-    return {(k_d * color.x / kPi + spec) * lobe.n_dot_l,
-            (k_d * color.y / kPi + spec) * lobe.n_dot_l,
+    return {(k_d * color.x / kPi + spec) * lobe.n_dot_l, (k_d * color.y / kPi + spec) * lobe.n_dot_l,
             (k_d * color.z / kPi + spec) * lobe.n_dot_l};
 }
 
 // Spec 2.3: f_CT max(n.l, 0).
-float cook_torrance_cos(glm::vec3 n, glm::vec3 v, glm::vec3 l, float roughness, float specular,
-                        bool fast_smith) {
+float cook_torrance_cos(glm::vec3 n, glm::vec3 v, glm::vec3 l, float roughness, float specular, bool fast_smith) {
     const Lobe lobe = specular_lobe(n, v, l, roughness, specular, fast_smith);
     return lobe.specular * lobe.n_dot_l;
 }

@@ -51,8 +51,8 @@ float ggx_alpha(float roughness);
 // f(l, v) n.l for one directional light: (k_d C / pi + k_s f_CT) max(n.l, 0)  (spec 2.3).
 // n, v, l are unit vectors. Returns reflected radiance per unit irradiance. fast_smith: V is
 // v_smith_ggx_correlated_fast instead of v_smith_ggx_correlated (ShadeQuality::fast_smith).
-glm::vec3 brdf_cos(glm::vec3 n, glm::vec3 v, glm::vec3 l, glm::vec3 color, float roughness,
-                   float specular, float k_d, float k_s, bool fast_smith = false);
+glm::vec3 brdf_cos(glm::vec3 n, glm::vec3 v, glm::vec3 l, glm::vec3 color, float roughness, float specular, float k_d,
+                   float k_s, bool fast_smith = false);
 
 // Specular lobe only, f_CT(l, v) max(n.l, 0), for the white-furnace tests.
 float cook_torrance_cos(glm::vec3 n, glm::vec3 v, glm::vec3 l, float roughness, float specular,

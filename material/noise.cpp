@@ -75,13 +75,11 @@ Real improved_noise(int X, int Y, int Z, Real x, Real y, Real z) {
     const int A = perm(X) + Y, AA = perm(A) + Z, AB = perm(A + 1) + Z;
     const int B = perm(X + 1) + Y, BA = perm(B) + Z, BB = perm(B + 1) + Z;
     const Real one(1);
-    return lerp(
-        w,
-        lerp(v, lerp(u, grad(perm(AA), x, y, z), grad(perm(BA), x - one, y, z)),
-             lerp(u, grad(perm(AB), x, y - one, z), grad(perm(BB), x - one, y - one, z))),
-        lerp(v, lerp(u, grad(perm(AA + 1), x, y, z - one), grad(perm(BA + 1), x - one, y, z - one)),
-             lerp(u, grad(perm(AB + 1), x, y - one, z - one),
-                  grad(perm(BB + 1), x - one, y - one, z - one))));
+    return lerp(w,
+                lerp(v, lerp(u, grad(perm(AA), x, y, z), grad(perm(BA), x - one, y, z)),
+                     lerp(u, grad(perm(AB), x, y - one, z), grad(perm(BB), x - one, y - one, z))),
+                lerp(v, lerp(u, grad(perm(AA + 1), x, y, z - one), grad(perm(BA + 1), x - one, y, z - one)),
+                     lerp(u, grad(perm(AB + 1), x, y - one, z - one), grad(perm(BB + 1), x - one, y - one, z - one))));
 }
 
 // floor(x) (as a lattice index, only its value mod 2^32 kept) and x - floor(x), computed in
@@ -118,8 +116,7 @@ float noise3_lattice(int32_t ix, int32_t iy, int32_t iz, float x, float y, float
     X = (X + static_cast<uint32_t>(ix)) & 255u;
     Y = (Y + static_cast<uint32_t>(iy)) & 255u;
     Z = (Z + static_cast<uint32_t>(iz)) & 255u;
-    return improved_noise<float>(static_cast<int>(X), static_cast<int>(Y), static_cast<int>(Z), fx,
-                                 fy, fz);
+    return improved_noise<float>(static_cast<int>(X), static_cast<int>(Y), static_cast<int>(Z), fx, fy, fz);
 }
 
 float noise3(float x, float y, float z) { return noise3_lattice(0, 0, 0, x, y, z); }
@@ -128,8 +125,8 @@ double noise3_double(double x, double y, double z) {
     uint32_t X, Y, Z;
     double fx, fy, fz;
     if (!floor_split(x, X, fx) || !floor_split(y, Y, fy) || !floor_split(z, Z, fz)) return 0.0;
-    return improved_noise<double>(static_cast<int>(X & 255u), static_cast<int>(Y & 255u),
-                                  static_cast<int>(Z & 255u), fx, fy, fz);
+    return improved_noise<double>(static_cast<int>(X & 255u), static_cast<int>(Y & 255u), static_cast<int>(Z & 255u),
+                                  fx, fy, fz);
 }
 
 LatticeSplit split_lattice(double x) {

@@ -72,14 +72,13 @@ const char* LookupName() {
 #endif
 }
 
-
 #if WC_NOISE_LOOKUP != 0
 
 // noise.cpp's fade: 6t^5 - 15t^4 + 10t^3 as t t t (t (t 6 - 15) + 10), in that order.
 template <class DF, class VF>
 HWY_INLINE VF Fade(DF df, VF t) {
-    const VF inner = hn::Add(hn::Mul(t, hn::Sub(hn::Mul(t, hn::Set(df, 6.0f)), hn::Set(df, 15.0f))),
-                             hn::Set(df, 10.0f));
+    const VF inner =
+        hn::Add(hn::Mul(t, hn::Sub(hn::Mul(t, hn::Set(df, 6.0f)), hn::Set(df, 15.0f))), hn::Set(df, 10.0f));
     return hn::Mul(hn::Mul(hn::Mul(t, t), t), inner);
 }
 
@@ -165,10 +164,8 @@ HWY_INLINE RegTables LoadRegTables() {
     const nsd::NoiseTables& t = nsd::noise_tables();
     const D8 d8;
     const DU du;
-    alignas(16) static constexpr uint8_t kRep0[16] = {0, 0, 0, 0, 4, 4, 4, 4,
-                                                      8, 8, 8, 8, 12, 12, 12, 12};
-    alignas(16) static constexpr uint8_t kRep0011[16] = {0, 0, 1, 1, 4, 4, 5, 5,
-                                                         8, 8, 9, 9, 12, 12, 13, 13};
+    alignas(16) static constexpr uint8_t kRep0[16] = {0, 0, 0, 0, 4, 4, 4, 4, 8, 8, 8, 8, 12, 12, 12, 12};
+    alignas(16) static constexpr uint8_t kRep0011[16] = {0, 0, 1, 1, 4, 4, 5, 5, 8, 8, 9, 9, 12, 12, 13, 13};
     RegTables r;
     r.perm = LoadByteTable(t.perm);
     r.perm2 = LoadByteTable(t.perm2);
@@ -229,14 +226,13 @@ HWY_INLINE VF Grad2(const RegTables& t, VU h, VF x, VF y) {
 // each cell's 32-bit lane.
 HWY_INLINE V8 CellAB(const RegTables& t, V8 X, V8 Y) {
     const V8 l1 = Lookup(t.perm, hn::Add(hn::TableLookupBytes(X, t.rep0), t.k0100));
-    return hn::Add(hn::TableLookupBytes(l1, t.rep0011),
-                   hn::Add(hn::TableLookupBytes(Y, t.rep0), t.k0100));
+    return hn::Add(hn::TableLookupBytes(l1, t.rep0011), hn::Add(hn::TableLookupBytes(Y, t.rep0), t.k0100));
 }
 
 // The corner hashes of 16 cells (noise.cpp improved_noise's p[...] chain with the lattice
 // offset of noise3_lattice), and the fractions: pass A of a block.
-HWY_INLINE void Hash3Vec(const RegTables& t, VF x, VF y, VF z, VI ox, VI oy, VI oz, VF& fx, VF& fy,
-                         VF& fz, VU& ha, VU& hb) {
+HWY_INLINE void Hash3Vec(const RegTables& t, VF x, VF y, VF z, VI ox, VI oy, VI oz, VF& fx, VF& fy, VF& fz, VU& ha,
+                         VU& hb) {
     const D8 d8;
     const DU du;
     const VF flx = hn::Floor(x), fly = hn::Floor(y), flz = hn::Floor(z);
@@ -247,7 +243,7 @@ HWY_INLINE void Hash3Vec(const RegTables& t, VF x, VF y, VF z, VI ox, VI oy, VI 
     // [P[A], P[A+1], P[B], P[B+1]] + Z = [AA, AB, BA, BB]; the corner hashes are P of those
     // (z = 0 corners) and P of those + 1 (z = 1 corners).
     const V8 l3 = hn::Add(Lookup(t.perm, CellAB(t, X, Y)), hn::TableLookupBytes(Z, t.rep0));
-    ha = hn::BitCast(du, Lookup(t.perm, l3));                   // h000 h010 h100 h110
+    ha = hn::BitCast(du, Lookup(t.perm, l3));                    // h000 h010 h100 h110
     hb = hn::BitCast(du, Lookup(t.perm, hn::Add(l3, t.k0101)));  // h001 h011 h101 h111
 }
 
@@ -265,8 +261,8 @@ HWY_INLINE VF Blend3Vec(const RegTables& t, VF fx, VF fy, VF fz, VU ha, VU hb) {
     const VF g011 = Grad(t, hn::ShiftRight<8>(hb), fx, y1, z1);
     const VF g101 = Grad(t, hn::ShiftRight<16>(hb), x1, fy, z1);
     const VF g111 = Grad(t, hn::ShiftRight<24>(hb), x1, y1, z1);
-    const VF r = Lerp(w, Lerp(v, Lerp(u, g000, g100), Lerp(u, g010, g110)),
-                      Lerp(v, Lerp(u, g001, g101), Lerp(u, g011, g111)));
+    const VF r =
+        Lerp(w, Lerp(v, Lerp(u, g000, g100), Lerp(u, g010, g110)), Lerp(v, Lerp(u, g001, g101), Lerp(u, g011, g111)));
     return ZeroIfNaN(r);
 }
 
@@ -299,9 +295,8 @@ HWY_INLINE VF Blend2Vec(const RegTables& t, VF fx, VF fy, VU h) {
 // levels) with ~80 vector operations waiting on it per 16 cells: they fill the scheduler and
 // the next cells cannot start. Split, each pass's chains are short and the blocks overlap.
 template <bool kThree>
-HWY_INLINE void NoiseBlock(const RegTables& t, const float* HWY_RESTRICT x,
-                           const float* HWY_RESTRICT y, const float* HWY_RESTRICT z,
-                           float* HWY_RESTRICT out, size_t m, VI ox, VI oy, VI oz) {
+HWY_INLINE void NoiseBlock(const RegTables& t, const float* HWY_RESTRICT x, const float* HWY_RESTRICT y,
+                           const float* HWY_RESTRICT z, float* HWY_RESTRICT out, size_t m, VI ox, VI oy, VI oz) {
     const DF df;
     const DU du;
     constexpr size_t N = 16;
@@ -311,8 +306,8 @@ HWY_INLINE void NoiseBlock(const RegTables& t, const float* HWY_RESTRICT x,
         VF fx, fy, fz;
         VU ha, hb;
         if (kThree) {
-            Hash3Vec(t, hn::LoadU(df, x + k), hn::LoadU(df, y + k), hn::LoadU(df, z + k), ox, oy, oz,
-                     fx, fy, fz, ha, hb);
+            Hash3Vec(t, hn::LoadU(df, x + k), hn::LoadU(df, y + k), hn::LoadU(df, z + k), ox, oy, oz, fx, fy, fz, ha,
+                     hb);
             hn::Store(fz, df, FZ + k);
             hn::Store(hb, du, HB + k);
         } else {
@@ -331,8 +326,8 @@ HWY_INLINE void NoiseBlock(const RegTables& t, const float* HWY_RESTRICT x,
 }
 
 template <bool kThree>
-HWY_INLINE void NoiseRun(const float* HWY_RESTRICT x, const float* HWY_RESTRICT y,
-                         const float* HWY_RESTRICT z, float* HWY_RESTRICT out, size_t n, Lattice off) {
+HWY_INLINE void NoiseRun(const float* HWY_RESTRICT x, const float* HWY_RESTRICT y, const float* HWY_RESTRICT z,
+                         float* HWY_RESTRICT out, size_t n, Lattice off) {
     const DI di;
     constexpr size_t N = 16;
     const RegTables t = LoadRegTables();
@@ -357,13 +352,12 @@ HWY_INLINE void NoiseRun(const float* HWY_RESTRICT x, const float* HWY_RESTRICT 
     }
 }
 
-void Noise3Run(const float* HWY_RESTRICT x, const float* HWY_RESTRICT y,
-               const float* HWY_RESTRICT z, float* HWY_RESTRICT out, size_t n, Lattice off) {
+void Noise3Run(const float* HWY_RESTRICT x, const float* HWY_RESTRICT y, const float* HWY_RESTRICT z,
+               float* HWY_RESTRICT out, size_t n, Lattice off) {
     NoiseRun<true>(x, y, z, out, n, off);
 }
 
-void Noise2Run(const float* HWY_RESTRICT x, const float* HWY_RESTRICT y, float* HWY_RESTRICT out,
-               size_t n) {
+void Noise2Run(const float* HWY_RESTRICT x, const float* HWY_RESTRICT y, float* HWY_RESTRICT out, size_t n) {
     NoiseRun<false>(x, y, nullptr, out, n, Lattice{0, 0, 0});
 }
 
@@ -379,8 +373,7 @@ HWY_INLINE VF IfSignThenElse(VU sel, VF yes, VF no) {
     const hn::DFromV<VF> df;
 #if HWY_TARGET == HWY_SSSE3
     const hn::RebindToSigned<decltype(df)> di;
-    return hn::IfThenElse(hn::MaskFromVec(hn::BitCast(df, hn::BroadcastSignBit(hn::BitCast(di, sel)))),
-                          yes, no);
+    return hn::IfThenElse(hn::MaskFromVec(hn::BitCast(df, hn::BroadcastSignBit(hn::BitCast(di, sel)))), yes, no);
 #else
     return hn::IfNegativeThenElse(hn::BitCast(df, sel), yes, no);
 #endif
@@ -400,8 +393,7 @@ HWY_INLINE VF GradCode(DF df, VU w, VF x, VF y, VF z) {
     const VF v = IfSignThenElse(m_v, z, y);
     const VU m_su = hn::ShiftLeft<1>(m_v);
     const VU m_sv = hn::ShiftLeft<1>(m_su);
-    return hn::Add(hn::Xor(u, hn::BitCast(df, hn::And(m_su, sign))),
-                   hn::Xor(v, hn::BitCast(df, hn::And(m_sv, sign))));
+    return hn::Add(hn::Xor(u, hn::BitCast(df, hn::And(m_su, sign))), hn::Xor(v, hn::BitCast(df, hn::And(m_sv, sign))));
 }
 
 // The same on the z = 0 slice: v = z is 0 there, and +-u + 0 = +-u.
@@ -415,16 +407,15 @@ HWY_INLINE VF GradCode2(DF df, VU w, VF x, VF y) {
     const VF v = IfSignThenElse(m_v, hn::Zero(df), y);
     const VU m_su = hn::ShiftLeft<1>(m_v);
     const VU m_sv = hn::ShiftLeft<1>(m_su);
-    return hn::Add(hn::Xor(u, hn::BitCast(df, hn::And(m_su, sign))),
-                   hn::Xor(v, hn::BitCast(df, hn::And(m_sv, sign))));
+    return hn::Add(hn::Xor(u, hn::BitCast(df, hn::And(m_su, sign))), hn::Xor(v, hn::BitCast(df, hn::And(m_sv, sign))));
 }
 
 // Stage 1: for each coordinate c of the block, the fraction c - floor(c) (for stage 3) and
 // the index (floor(c) + offset) & 255; for y and z the index is replicated into both 16-bit
 // halves (I | I << 16) for the packed pair-table sums of stage 2.
 template <class DF>
-HWY_INLINE void SplitBlock(DF df, const float* HWY_RESTRICT c, size_t count, int32_t offset,
-                           bool pair, float* HWY_RESTRICT frac, uint32_t* HWY_RESTRICT index) {
+HWY_INLINE void SplitBlock(DF df, const float* HWY_RESTRICT c, size_t count, int32_t offset, bool pair,
+                           float* HWY_RESTRICT frac, uint32_t* HWY_RESTRICT index) {
     const hn::RebindToSigned<DF> di;
     const hn::RebindToUnsigned<DF> du;
     const size_t N = hn::Lanes(df);
@@ -463,8 +454,8 @@ HWY_INLINE void HashCells3(const uint32_t* HWY_RESTRICT X, const uint32_t* HWY_R
 }
 
 // The z = 0 slice: codes of corners 00 01 10 11, from P[P[A]], P[P[A+1]], P[P[B]], P[P[B+1]].
-HWY_INLINE void HashCells2(const uint32_t* HWY_RESTRICT X, const uint32_t* HWY_RESTRICT Y2,
-                           size_t count, uint32_t* HWY_RESTRICT h) {
+HWY_INLINE void HashCells2(const uint32_t* HWY_RESTRICT X, const uint32_t* HWY_RESTRICT Y2, size_t count,
+                           uint32_t* HWY_RESTRICT h) {
     const nsd::NoiseTables& t = nsd::noise_tables();
     for (size_t k = 0; k < count; ++k) {
         const uint32_t ab = t.pair16[X[k]] + Y2[k];
@@ -475,8 +466,7 @@ HWY_INLINE void HashCells2(const uint32_t* HWY_RESTRICT X, const uint32_t* HWY_R
 // Runs body(x, y, z, out, count) over blocks of at most kChunk samples whose count is a
 // multiple of the lane count: a short last block is copied into zero-padded buffers.
 template <class DF, class Body>
-HWY_INLINE void ForBlocks(DF df, const float* x, const float* y, const float* z, float* out,
-                          size_t n, Body&& body) {
+HWY_INLINE void ForBlocks(DF df, const float* x, const float* y, const float* z, float* out, size_t n, Body&& body) {
     const size_t N = hn::Lanes(df);
     for (size_t base = 0; base < n; base += kChunk) {
         const size_t m = std::min(kChunk, n - base);
@@ -497,77 +487,67 @@ HWY_INLINE void ForBlocks(DF df, const float* x, const float* y, const float* z,
     }
 }
 
-void Noise3Run(const float* HWY_RESTRICT x, const float* HWY_RESTRICT y,
-               const float* HWY_RESTRICT z, float* HWY_RESTRICT out, size_t n, Lattice off) {
+void Noise3Run(const float* HWY_RESTRICT x, const float* HWY_RESTRICT y, const float* HWY_RESTRICT z,
+               float* HWY_RESTRICT out, size_t n, Lattice off) {
     const hn::ScalableTag<float> df;
     const hn::RebindToUnsigned<decltype(df)> du;
     using VF = hn::Vec<decltype(df)>;
     const size_t N = hn::Lanes(df);
-    ForBlocks(df, x, y, z, out, n,
-              [&](const float* bx, const float* by, const float* bz, float* bo, size_t m) {
-                  HWY_ALIGN uint32_t X[kChunk], Y2[kChunk], Z2[kChunk], lo[kChunk], hi[kChunk];
-                  HWY_ALIGN float FX[kChunk], FY[kChunk], FZ[kChunk];
-                  SplitBlock(df, bx, m, off.x, false, FX, X);
-                  SplitBlock(df, by, m, off.y, true, FY, Y2);
-                  SplitBlock(df, bz, m, off.z, true, FZ, Z2);
-                  // Software-pipelined: the scalar units hash the next vector's cells while
-                  // the vector units blend this one (the two are independent, so the core
-                  // overlaps the load-bound hash with the float work).
-                  HashCells3(X, Y2, Z2, N, lo, hi);
-                  const VF one = hn::Set(df, 1.0f);
-                  for (size_t k = 0; k < m; k += N) {
-                      if (k + N < m) HashCells3(X + k + N, Y2 + k + N, Z2 + k + N, N, lo + k + N, hi + k + N);
-                      const VF fx = hn::Load(df, FX + k), fy = hn::Load(df, FY + k),
-                               fz = hn::Load(df, FZ + k);
-                      const VF x1 = hn::Sub(fx, one), y1 = hn::Sub(fy, one),
-                               z1 = hn::Sub(fz, one);
-                      const VF u = Fade(df, fx), v = Fade(df, fy), w = Fade(df, fz);
-                      const auto wl = hn::Load(du, lo + k), wh = hn::Load(du, hi + k);
-                      // Each x-pair is lerped as soon as both corners exist (fewer live
-                      // registers: SSE4 has 16).
-                      const VF l00 = Lerp(u, GradCode<0>(df, wl, fx, fy, fz),
-                                          GradCode<0>(df, wh, x1, fy, fz));
-                      const VF l10 = Lerp(u, GradCode<2>(df, wl, fx, y1, fz),
-                                          GradCode<2>(df, wh, x1, y1, fz));
-                      const VF l0 = Lerp(v, l00, l10);
-                      const VF l01 = Lerp(u, GradCode<1>(df, wl, fx, fy, z1),
-                                          GradCode<1>(df, wh, x1, fy, z1));
-                      const VF l11 = Lerp(u, GradCode<3>(df, wl, fx, y1, z1),
-                                          GradCode<3>(df, wh, x1, y1, z1));
-                      const VF r = Lerp(w, l0, Lerp(v, l01, l11));
-                      hn::StoreU(ZeroIfNaN(r), df, bo + k);
-                  }
-              });
+    ForBlocks(df, x, y, z, out, n, [&](const float* bx, const float* by, const float* bz, float* bo, size_t m) {
+        HWY_ALIGN uint32_t X[kChunk], Y2[kChunk], Z2[kChunk], lo[kChunk], hi[kChunk];
+        HWY_ALIGN float FX[kChunk], FY[kChunk], FZ[kChunk];
+        SplitBlock(df, bx, m, off.x, false, FX, X);
+        SplitBlock(df, by, m, off.y, true, FY, Y2);
+        SplitBlock(df, bz, m, off.z, true, FZ, Z2);
+        // Software-pipelined: the scalar units hash the next vector's cells while
+        // the vector units blend this one (the two are independent, so the core
+        // overlaps the load-bound hash with the float work).
+        HashCells3(X, Y2, Z2, N, lo, hi);
+        const VF one = hn::Set(df, 1.0f);
+        for (size_t k = 0; k < m; k += N) {
+            if (k + N < m) HashCells3(X + k + N, Y2 + k + N, Z2 + k + N, N, lo + k + N, hi + k + N);
+            const VF fx = hn::Load(df, FX + k), fy = hn::Load(df, FY + k), fz = hn::Load(df, FZ + k);
+            const VF x1 = hn::Sub(fx, one), y1 = hn::Sub(fy, one), z1 = hn::Sub(fz, one);
+            const VF u = Fade(df, fx), v = Fade(df, fy), w = Fade(df, fz);
+            const auto wl = hn::Load(du, lo + k), wh = hn::Load(du, hi + k);
+            // Each x-pair is lerped as soon as both corners exist (fewer live
+            // registers: SSE4 has 16).
+            const VF l00 = Lerp(u, GradCode<0>(df, wl, fx, fy, fz), GradCode<0>(df, wh, x1, fy, fz));
+            const VF l10 = Lerp(u, GradCode<2>(df, wl, fx, y1, fz), GradCode<2>(df, wh, x1, y1, fz));
+            const VF l0 = Lerp(v, l00, l10);
+            const VF l01 = Lerp(u, GradCode<1>(df, wl, fx, fy, z1), GradCode<1>(df, wh, x1, fy, z1));
+            const VF l11 = Lerp(u, GradCode<3>(df, wl, fx, y1, z1), GradCode<3>(df, wh, x1, y1, z1));
+            const VF r = Lerp(w, l0, Lerp(v, l01, l11));
+            hn::StoreU(ZeroIfNaN(r), df, bo + k);
+        }
+    });
 }
 
-void Noise2Run(const float* HWY_RESTRICT x, const float* HWY_RESTRICT y, float* HWY_RESTRICT out,
-               size_t n) {
+void Noise2Run(const float* HWY_RESTRICT x, const float* HWY_RESTRICT y, float* HWY_RESTRICT out, size_t n) {
     const hn::ScalableTag<float> df;
     const hn::RebindToUnsigned<decltype(df)> du;
     using VF = hn::Vec<decltype(df)>;
     const size_t N = hn::Lanes(df);
-    ForBlocks(df, x, y, nullptr, out, n,
-              [&](const float* bx, const float* by, const float*, float* bo, size_t m) {
-                  HWY_ALIGN uint32_t X[kChunk], Y2[kChunk], h[kChunk];
-                  HWY_ALIGN float FX[kChunk], FY[kChunk];
-                  SplitBlock(df, bx, m, 0, false, FX, X);
-                  SplitBlock(df, by, m, 0, true, FY, Y2);
-                  HashCells2(X, Y2, N, h);
-                  const VF one = hn::Set(df, 1.0f);
-                  for (size_t k = 0; k < m; k += N) {
-                      if (k + N < m) HashCells2(X + k + N, Y2 + k + N, N, h + k + N);
-                      const VF fx = hn::Load(df, FX + k), fy = hn::Load(df, FY + k);
-                      const VF x1 = hn::Sub(fx, one), y1 = hn::Sub(fy, one);
-                      const VF u = Fade(df, fx), v = Fade(df, fy);
-                      const auto wh = hn::Load(du, h + k);
-                      const VF g00 = GradCode2<0>(df, wh, fx, fy);
-                      const VF g01 = GradCode2<1>(df, wh, fx, y1);
-                      const VF g10 = GradCode2<2>(df, wh, x1, fy);
-                      const VF g11 = GradCode2<3>(df, wh, x1, y1);
-                      hn::StoreU(ZeroIfNaN(Lerp(v, Lerp(u, g00, g10), Lerp(u, g01, g11))), df,
-                                 bo + k);
-                  }
-              });
+    ForBlocks(df, x, y, nullptr, out, n, [&](const float* bx, const float* by, const float*, float* bo, size_t m) {
+        HWY_ALIGN uint32_t X[kChunk], Y2[kChunk], h[kChunk];
+        HWY_ALIGN float FX[kChunk], FY[kChunk];
+        SplitBlock(df, bx, m, 0, false, FX, X);
+        SplitBlock(df, by, m, 0, true, FY, Y2);
+        HashCells2(X, Y2, N, h);
+        const VF one = hn::Set(df, 1.0f);
+        for (size_t k = 0; k < m; k += N) {
+            if (k + N < m) HashCells2(X + k + N, Y2 + k + N, N, h + k + N);
+            const VF fx = hn::Load(df, FX + k), fy = hn::Load(df, FY + k);
+            const VF x1 = hn::Sub(fx, one), y1 = hn::Sub(fy, one);
+            const VF u = Fade(df, fx), v = Fade(df, fy);
+            const auto wh = hn::Load(du, h + k);
+            const VF g00 = GradCode2<0>(df, wh, fx, fy);
+            const VF g01 = GradCode2<1>(df, wh, fx, y1);
+            const VF g10 = GradCode2<2>(df, wh, x1, fy);
+            const VF g11 = GradCode2<3>(df, wh, x1, y1);
+            hn::StoreU(ZeroIfNaN(Lerp(v, Lerp(u, g00, g10), Lerp(u, g01, g11))), df, bo + k);
+        }
+    });
 }
 
 #else  // WC_NOISE_LOOKUP == 0
@@ -621,21 +601,19 @@ HWY_INLINE float NoiseScalar(const nsd::NoiseTables& t, float x, float y, float 
         w,
         LerpScalar(v, LerpScalar(u, GradScalar(t, haa, fx, fy, fz), GradScalar(t, hba, x1, fy, fz)),
                    LerpScalar(u, GradScalar(t, hab, fx, y1, fz), GradScalar(t, hbb, x1, y1, fz))),
-        LerpScalar(v,
-                   LerpScalar(u, GradScalar(t, haa >> 16, fx, fy, z1), GradScalar(t, hba >> 16, x1, fy, z1)),
+        LerpScalar(v, LerpScalar(u, GradScalar(t, haa >> 16, fx, fy, z1), GradScalar(t, hba >> 16, x1, fy, z1)),
                    LerpScalar(u, GradScalar(t, hab >> 16, fx, y1, z1), GradScalar(t, hbb >> 16, x1, y1, z1))));
 }
 
-void Noise3Run(const float* HWY_RESTRICT x, const float* HWY_RESTRICT y,
-               const float* HWY_RESTRICT z, float* HWY_RESTRICT out, size_t n, Lattice off) {
+void Noise3Run(const float* HWY_RESTRICT x, const float* HWY_RESTRICT y, const float* HWY_RESTRICT z,
+               float* HWY_RESTRICT out, size_t n, Lattice off) {
     const nsd::NoiseTables& t = nsd::noise_tables();
     for (size_t k = 0; k < n; ++k) out[k] = NoiseScalar(t, x[k], y[k], z[k], off);
 }
 
 // The slice through the same code with z = 0 (its weight fade(0) = 0 leaves the z = 1 half
 // out of the result; not worth a separate path on the fallback).
-void Noise2Run(const float* HWY_RESTRICT x, const float* HWY_RESTRICT y, float* HWY_RESTRICT out,
-               size_t n) {
+void Noise2Run(const float* HWY_RESTRICT x, const float* HWY_RESTRICT y, float* HWY_RESTRICT out, size_t n) {
     const nsd::NoiseTables& t = nsd::noise_tables();
     for (size_t k = 0; k < n; ++k) out[k] = NoiseScalar(t, x[k], y[k], 0.0f, Lattice{0, 0, 0});
 }
@@ -668,8 +646,8 @@ HWY_INLINE void N01InPlace(float* HWY_RESTRICT v, size_t m) {
 }
 
 // out = scale * c + offset for a block (offset 0 for the unshifted terms).
-HWY_INLINE void ScaleOffset(const float* HWY_RESTRICT c, float scale, float offset, bool add,
-                            float* HWY_RESTRICT out, size_t m) {
+HWY_INLINE void ScaleOffset(const float* HWY_RESTRICT c, float scale, float offset, bool add, float* HWY_RESTRICT out,
+                            size_t m) {
     ElementWise(
         m,
         [&](auto df, size_t k) {
@@ -681,8 +659,8 @@ HWY_INLINE void ScaleOffset(const float* HWY_RESTRICT c, float scale, float offs
 }
 
 // Spec 2.1, as wet_mask.cpp's mask_D, for one block of at most kChunk points.
-HWY_INLINE void MaskDBlock(const WetParams& params, const float* HWY_RESTRICT u,
-                           const float* HWY_RESTRICT v, float* HWY_RESTRICT out, size_t m) {
+HWY_INLINE void MaskDBlock(const WetParams& params, const float* HWY_RESTRICT u, const float* HWY_RESTRICT v,
+                           float* HWY_RESTRICT out, size_t m) {
     HWY_ALIGN float xs[kChunk], ys[kChunk], nv[kChunk];
     std::fill(out, out + m, 0.0f);  // the reference's sum starts at 0.0f
     float amplitude = 1.0f;
@@ -695,8 +673,7 @@ HWY_INLINE void MaskDBlock(const WetParams& params, const float* HWY_RESTRICT u,
         ElementWise(
             m,
             [&](auto df, size_t k) {
-                hn::StoreU(hn::Add(hn::LoadU(df, out + k), hn::Mul(hn::Set(df, a), hn::Load(df, nv + k))),
-                           df, out + k);
+                hn::StoreU(hn::Add(hn::LoadU(df, out + k), hn::Mul(hn::Set(df, a), hn::Load(df, nv + k))), df, out + k);
             },
             [&](size_t k) { out[k] = out[k] + a * nv[k]; });
         amplitude *= params.mask_gain;
@@ -706,9 +683,9 @@ HWY_INLINE void MaskDBlock(const WetParams& params, const float* HWY_RESTRICT u,
 
 // Paper 2.2 first bracket, as moving_term: n01(noise3_lattice(I, F_a p + f)) with the frame's
 // split time offset (integer part I, fraction f).
-HWY_INLINE void MovingBlock(const WetParams& params, const WetFrame& frame,
-                            const float* HWY_RESTRICT px, const float* HWY_RESTRICT py,
-                            const float* HWY_RESTRICT pz, float* HWY_RESTRICT out, size_t m) {
+HWY_INLINE void MovingBlock(const WetParams& params, const WetFrame& frame, const float* HWY_RESTRICT px,
+                            const float* HWY_RESTRICT py, const float* HWY_RESTRICT pz, float* HWY_RESTRICT out,
+                            size_t m) {
     HWY_ALIGN float xs[kChunk], ys[kChunk], zs[kChunk];
     const float fa = params.anim_frequency;
     ScaleOffset(px, fa, frame.offset_f[0], true, xs, m);
@@ -720,9 +697,8 @@ HWY_INLINE void MovingBlock(const WetParams& params, const WetFrame& frame,
 
 // Paper 2.2 second bracket, as static_term: n01(noise3(F_a p))^f. f == 2 squares (within 1 ulp
 // of powf, see noise_simd.h); any other f calls powf per lane, as the reference does.
-HWY_INLINE void StaticBlock(const WetParams& params, const float* HWY_RESTRICT px,
-                            const float* HWY_RESTRICT py, const float* HWY_RESTRICT pz,
-                            float* HWY_RESTRICT out, size_t m) {
+HWY_INLINE void StaticBlock(const WetParams& params, const float* HWY_RESTRICT px, const float* HWY_RESTRICT py,
+                            const float* HWY_RESTRICT pz, float* HWY_RESTRICT out, size_t m) {
     HWY_ALIGN float xs[kChunk], ys[kChunk], zs[kChunk];
     const float fa = params.anim_frequency;
     ScaleOffset(px, fa, 0.0f, false, xs, m);
@@ -745,9 +721,9 @@ HWY_INLINE void StaticBlock(const WetParams& params, const float* HWY_RESTRICT p
 }
 
 // w_P(t) = (t + moving) - static (paper 2.2), as mask_threshold.
-HWY_INLINE void ThresholdBlock(const WetParams& params, const WetFrame& frame,
-                               const float* HWY_RESTRICT px, const float* HWY_RESTRICT py,
-                               const float* HWY_RESTRICT pz, float* HWY_RESTRICT out, size_t m) {
+HWY_INLINE void ThresholdBlock(const WetParams& params, const WetFrame& frame, const float* HWY_RESTRICT px,
+                               const float* HWY_RESTRICT py, const float* HWY_RESTRICT pz, float* HWY_RESTRICT out,
+                               size_t m) {
     HWY_ALIGN float st[kChunk];
     MovingBlock(params, frame, px, py, pz, out, m);
     StaticBlock(params, px, py, pz, st, m);
@@ -755,16 +731,14 @@ HWY_INLINE void ThresholdBlock(const WetParams& params, const WetFrame& frame,
     ElementWise(
         m,
         [&](auto df, size_t k) {
-            hn::StoreU(hn::Sub(hn::Add(hn::Set(df, t), hn::LoadU(df, out + k)), hn::Load(df, st + k)),
-                       df, out + k);
+            hn::StoreU(hn::Sub(hn::Add(hn::Set(df, t), hn::LoadU(df, out + k)), hn::Load(df, st + k)), df, out + k);
         },
         [&](size_t k) { out[k] = mask_threshold(t, out[k], st[k]); });
 }
 
 // M = 1 - D where 0 <= D <= w, else 0 (paper 2.1), as mask_M.
-HWY_INLINE void MaskMBlock(const WetParams& params, const WetFrame& frame,
-                           const float* HWY_RESTRICT u, const float* HWY_RESTRICT v,
-                           const float* HWY_RESTRICT px, const float* HWY_RESTRICT py,
+HWY_INLINE void MaskMBlock(const WetParams& params, const WetFrame& frame, const float* HWY_RESTRICT u,
+                           const float* HWY_RESTRICT v, const float* HWY_RESTRICT px, const float* HWY_RESTRICT py,
                            const float* HWY_RESTRICT pz, float* HWY_RESTRICT out, size_t m) {
     HWY_ALIGN float d[kChunk];
     MaskDBlock(params, u, v, d, m);
@@ -784,17 +758,16 @@ HWY_INLINE void MaskMBlock(const WetParams& params, const WetFrame& frame,
 // mask_M_filtered: D at uv, uv + duv/dx and uv + duv/dy, fw = |D_x - D| + |D_y - D| (0 where
 // an offset uv is not finite), then the box filter of the step, or the hard step where fw is
 // not in (0, FLT_MAX].
-HWY_INLINE void MaskMFilteredBlock(const WetParams& params, const WetFrame& frame,
-                                   const float* HWY_RESTRICT u, const float* HWY_RESTRICT v,
-                                   const float* HWY_RESTRICT dudx, const float* HWY_RESTRICT dvdx,
-                                   const float* HWY_RESTRICT dudy, const float* HWY_RESTRICT dvdy,
-                                   const float* HWY_RESTRICT px, const float* HWY_RESTRICT py,
-                                   const float* HWY_RESTRICT pz, float* HWY_RESTRICT out, size_t m) {
+HWY_INLINE void MaskMFilteredBlock(const WetParams& params, const WetFrame& frame, const float* HWY_RESTRICT u,
+                                   const float* HWY_RESTRICT v, const float* HWY_RESTRICT dudx,
+                                   const float* HWY_RESTRICT dvdx, const float* HWY_RESTRICT dudy,
+                                   const float* HWY_RESTRICT dvdy, const float* HWY_RESTRICT px,
+                                   const float* HWY_RESTRICT py, const float* HWY_RESTRICT pz, float* HWY_RESTRICT out,
+                                   size_t m) {
     HWY_ALIGN float d[kChunk], d_x[kChunk], d_y[kChunk], ou[kChunk], ov[kChunk];
     MaskDBlock(params, u, v, d, m);
     // uv + duv along one screen axis, then D there.
-    const auto offset_d = [&](const float* HWY_RESTRICT du, const float* HWY_RESTRICT dv,
-                              float* HWY_RESTRICT dst) {
+    const auto offset_d = [&](const float* HWY_RESTRICT du, const float* HWY_RESTRICT dv, float* HWY_RESTRICT dst) {
         ElementWise(
             m,
             [&](auto df, size_t k) {
@@ -814,14 +787,12 @@ HWY_INLINE void MaskMFilteredBlock(const WetParams& params, const WetFrame& fram
             const auto D = hn::Load(df, d + k);
             const auto w = hn::LoadU(df, out + k);
             const auto u0 = hn::LoadU(df, u + k), v0 = hn::LoadU(df, v + k);
-            const auto finite = hn::And(
-                hn::And(hn::IsFinite(hn::Add(u0, hn::LoadU(df, dudx + k))),
-                        hn::IsFinite(hn::Add(v0, hn::LoadU(df, dvdx + k)))),
-                hn::And(hn::IsFinite(hn::Add(u0, hn::LoadU(df, dudy + k))),
-                        hn::IsFinite(hn::Add(v0, hn::LoadU(df, dvdy + k)))));
-            const auto fw = hn::IfThenElseZero(
-                finite, hn::Add(hn::Abs(hn::Sub(hn::Load(df, d_x + k), D)),
-                                hn::Abs(hn::Sub(hn::Load(df, d_y + k), D))));
+            const auto finite = hn::And(hn::And(hn::IsFinite(hn::Add(u0, hn::LoadU(df, dudx + k))),
+                                                hn::IsFinite(hn::Add(v0, hn::LoadU(df, dvdx + k)))),
+                                        hn::And(hn::IsFinite(hn::Add(u0, hn::LoadU(df, dudy + k))),
+                                                hn::IsFinite(hn::Add(v0, hn::LoadU(df, dvdy + k)))));
+            const auto fw = hn::IfThenElseZero(finite, hn::Add(hn::Abs(hn::Sub(hn::Load(df, d_x + k), D)),
+                                                               hn::Abs(hn::Sub(hn::Load(df, d_y + k), D))));
             const auto filter = hn::And(hn::Gt(fw, zero), hn::Le(fw, hn::Set(df, FLT_MAX)));
             // Lanes without a footprint divide by 0 here; the select drops them.
             const auto x = hn::Add(hn::Div(hn::Sub(w, D), fw), hn::Set(df, 0.5f));
@@ -833,27 +804,26 @@ HWY_INLINE void MaskMFilteredBlock(const WetParams& params, const WetFrame& fram
         },
         [&](size_t k) {
             float fw = 0.0f;
-            if (std::isfinite(u[k] + dudx[k]) && std::isfinite(v[k] + dvdx[k]) &&
-                std::isfinite(u[k] + dudy[k]) && std::isfinite(v[k] + dvdy[k]))
+            if (std::isfinite(u[k] + dudx[k]) && std::isfinite(v[k] + dvdx[k]) && std::isfinite(u[k] + dudy[k]) &&
+                std::isfinite(v[k] + dvdy[k]))
                 fw = std::fabs(d_x[k] - d[k]) + std::fabs(d_y[k] - d[k]);
             out[k] = mask_M_filtered(d[k], fw, out[k]);
         });
 }
 
-void MaskFilteredBatch(const WetParams& params, const WetFrame& frame, const float* u,
-                       const float* v, const float* dudx, const float* dvdx, const float* dudy,
-                       const float* dvdy, const float* px, const float* py, const float* pz,
-                       float* out, size_t n) {
+void MaskFilteredBatch(const WetParams& params, const WetFrame& frame, const float* u, const float* v,
+                       const float* dudx, const float* dvdx, const float* dudy, const float* dvdy, const float* px,
+                       const float* py, const float* pz, float* out, size_t n) {
     for (size_t base = 0; base < n; base += kChunk) {
         const size_t m = std::min(kChunk, n - base);
-        MaskMFilteredBlock(params, frame, u + base, v + base, dudx + base, dvdx + base,
-                           dudy + base, dvdy + base, px + base, py + base, pz + base, out + base, m);
+        MaskMFilteredBlock(params, frame, u + base, v + base, dudx + base, dvdx + base, dudy + base, dvdy + base,
+                           px + base, py + base, pz + base, out + base, m);
     }
 }
 
 // Exported entry points: whole batches, block by block.
-void Noise3Batch(const float* x, const float* y, const float* z, float* out, size_t n,
-                 int32_t ix, int32_t iy, int32_t iz) {
+void Noise3Batch(const float* x, const float* y, const float* z, float* out, size_t n, int32_t ix, int32_t iy,
+                 int32_t iz) {
     Noise3Run(x, y, z, out, n, Lattice{ix, iy, iz});
 }
 
@@ -861,9 +831,8 @@ void Noise2Batch(const float* x, const float* y, float* out, size_t n) { Noise2R
 
 enum class MaskKernel { kD, kMoving, kStatic, kThreshold, kM };
 
-void MaskBatch(int kernel, const WetParams& params, const WetFrame& frame, const float* u,
-               const float* v, const float* px, const float* py, const float* pz, float* out,
-               size_t n) {
+void MaskBatch(int kernel, const WetParams& params, const WetFrame& frame, const float* u, const float* v,
+               const float* px, const float* py, const float* pz, float* out, size_t n) {
     // Unused inputs are null; offset only the ones in use (null + k is undefined).
     const auto at = [](const float* p, size_t k) { return p ? p + k : p; };
     for (size_t base = 0; base < n; base += kChunk) {
@@ -872,21 +841,11 @@ void MaskBatch(int kernel, const WetParams& params, const WetFrame& frame, const
         const float *bx = at(px, base), *by = at(py, base), *bz = at(pz, base);
         float* bo = out + base;
         switch (static_cast<MaskKernel>(kernel)) {
-            case MaskKernel::kD:
-                MaskDBlock(params, bu, bv, bo, m);
-                break;
-            case MaskKernel::kMoving:
-                MovingBlock(params, frame, bx, by, bz, bo, m);
-                break;
-            case MaskKernel::kStatic:
-                StaticBlock(params, bx, by, bz, bo, m);
-                break;
-            case MaskKernel::kThreshold:
-                ThresholdBlock(params, frame, bx, by, bz, bo, m);
-                break;
-            case MaskKernel::kM:
-                MaskMBlock(params, frame, bu, bv, bx, by, bz, bo, m);
-                break;
+            case MaskKernel::kD: MaskDBlock(params, bu, bv, bo, m); break;
+            case MaskKernel::kMoving: MovingBlock(params, frame, bx, by, bz, bo, m); break;
+            case MaskKernel::kStatic: StaticBlock(params, bx, by, bz, bo, m); break;
+            case MaskKernel::kThreshold: ThresholdBlock(params, frame, bx, by, bz, bo, m); break;
+            case MaskKernel::kM: MaskMBlock(params, frame, bu, bv, bx, by, bz, bo, m); break;
         }
     }
 }
@@ -930,9 +889,8 @@ const NoiseTables& noise_tables() {
             t.pair16[i] = P(i) | P(i + 1) << 16;
             t.code_pair[i] = static_cast<uint16_t>(gradient_code(static_cast<int>(P(i))) |
                                                    gradient_code(static_cast<int>(P(i + 1))) << 8);
-            t.code_pair2[i] = static_cast<uint16_t>(
-                gradient_code(static_cast<int>(t.perm2[i & 255])) |
-                gradient_code(static_cast<int>(t.perm2[(i + 1) & 255])) << 8);
+            t.code_pair2[i] = static_cast<uint16_t>(gradient_code(static_cast<int>(t.perm2[i & 255])) |
+                                                    gradient_code(static_cast<int>(t.perm2[(i + 1) & 255])) << 8);
             t.code_pair_high[i] = static_cast<uint32_t>(t.code_pair[i]) << 16;
             t.code_pair2_high[i] = static_cast<uint32_t>(t.code_pair2[i]) << 16;
         }
@@ -952,8 +910,8 @@ void noise3_batch_simd(const float* x, const float* y, const float* z, float* ou
     HWY_DYNAMIC_DISPATCH(Noise3Batch)(x, y, z, out, n, 0, 0, 0);
 }
 
-void noise3_lattice_batch_simd(int32_t ix, int32_t iy, int32_t iz, const float* x, const float* y,
-                               const float* z, float* out, size_t n) {
+void noise3_lattice_batch_simd(int32_t ix, int32_t iy, int32_t iz, const float* x, const float* y, const float* z,
+                               float* out, size_t n) {
     HWY_DYNAMIC_DISPATCH(Noise3Batch)(x, y, z, out, n, ix, iy, iz);
 }
 
@@ -971,30 +929,29 @@ void mask_D_batch_simd(const WetParams& params, const float* u, const float* v, 
     HWY_DYNAMIC_DISPATCH(MaskBatch)(kMaskD, params, kNoFrame, u, v, nullptr, nullptr, nullptr, out, n);
 }
 
-void moving_term_batch_simd(const WetParams& params, const WetFrame& frame, const float* px,
-                       const float* py, const float* pz, float* out, size_t n) {
+void moving_term_batch_simd(const WetParams& params, const WetFrame& frame, const float* px, const float* py,
+                            const float* pz, float* out, size_t n) {
     HWY_DYNAMIC_DISPATCH(MaskBatch)(kMoving, params, frame, nullptr, nullptr, px, py, pz, out, n);
 }
 
-void static_term_batch_simd(const WetParams& params, const float* px, const float* py, const float* pz,
-                       float* out, size_t n) {
+void static_term_batch_simd(const WetParams& params, const float* px, const float* py, const float* pz, float* out,
+                            size_t n) {
     HWY_DYNAMIC_DISPATCH(MaskBatch)(kStatic, params, kNoFrame, nullptr, nullptr, px, py, pz, out, n);
 }
 
-void mask_threshold_batch_simd(const WetParams& params, const WetFrame& frame, const float* px,
-                          const float* py, const float* pz, float* out, size_t n) {
+void mask_threshold_batch_simd(const WetParams& params, const WetFrame& frame, const float* px, const float* py,
+                               const float* pz, float* out, size_t n) {
     HWY_DYNAMIC_DISPATCH(MaskBatch)(kThreshold, params, frame, nullptr, nullptr, px, py, pz, out, n);
 }
 
-void mask_M_batch_simd(const WetParams& params, const WetFrame& frame, const float* u, const float* v,
-                  const float* px, const float* py, const float* pz, float* out, size_t n) {
+void mask_M_batch_simd(const WetParams& params, const WetFrame& frame, const float* u, const float* v, const float* px,
+                       const float* py, const float* pz, float* out, size_t n) {
     HWY_DYNAMIC_DISPATCH(MaskBatch)(kMaskM, params, frame, u, v, px, py, pz, out, n);
 }
 
-void mask_M_filtered_batch_simd(const WetParams& params, const WetFrame& frame, const float* u,
-                           const float* v, const float* dudx, const float* dvdx, const float* dudy,
-                           const float* dvdy, const float* px, const float* py, const float* pz,
-                           float* out, size_t n) {
+void mask_M_filtered_batch_simd(const WetParams& params, const WetFrame& frame, const float* u, const float* v,
+                                const float* dudx, const float* dvdx, const float* dudy, const float* dvdy,
+                                const float* px, const float* py, const float* pz, float* out, size_t n) {
     if (n == 0) return;
     HWY_DYNAMIC_DISPATCH(MaskFilteredBatch)(params, frame, u, v, dudx, dvdx, dudy, dvdy, px, py, pz, out, n);
 }

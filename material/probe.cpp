@@ -108,11 +108,11 @@ namespace probe_detail {
 // Irradiance weights per coefficient (A_l Y constant), shared with probe_simd.cpp.
 extern const float kShIrradiance[5];
 const float kShIrradiance[5] = {
-    float(kPiD * kY0),               // c0:           A0 Y00
-    float(2.0 * kPiD / 3.0 * kY1),   // c1, c2, c3:   A1 Y1m / (y, z, x)
-    float(kPiD / 4.0 * kY2),         // c4, c5, c7:   A2 Y2m / (xy, yz, xz)
-    float(kPiD / 4.0 * kY20),        // c6:           A2 Y20 / (3 z^2 - 1)
-    float(kPiD / 4.0 * kY22),        // c8:           A2 Y22 / (x^2 - y^2)
+    float(kPiD * kY0),              // c0:           A0 Y00
+    float(2.0 * kPiD / 3.0 * kY1),  // c1, c2, c3:   A1 Y1m / (y, z, x)
+    float(kPiD / 4.0 * kY2),        // c4, c5, c7:   A2 Y2m / (xy, yz, xz)
+    float(kPiD / 4.0 * kY20),       // c6:           A2 Y20 / (3 z^2 - 1)
+    float(kPiD / 4.0 * kY22),       // c8:           A2 Y22 / (x^2 - y^2)
 };
 }  // namespace probe_detail
 
@@ -301,8 +301,8 @@ CubeMap prefilter_ggx(const CubeLevel& base, int levels, int samples) {
             const double pdf = alpha2 / (kPiD * d * d) / 4.0;
             const double omega_s = 1.0 / (double(samples) * pdf);
             const double lod = std::max(0.0, 0.5 * std::log2(omega_s / omega_p) + 1.0);
-            kept.push_back({float(2.0 * n_dot_h * h[0]), float(2.0 * n_dot_h * h[1]), float(n_dot_l),
-                            float(n_dot_l), float(lod)});
+            kept.push_back(
+                {float(2.0 * n_dot_h * h[0]), float(2.0 * n_dot_h * h[1]), float(n_dot_l), float(n_dot_l), float(lod)});
         }
         CubeLevel dst;
         dst.size = size;
@@ -513,7 +513,8 @@ glm::vec3 box_corrected_direction(const ProbeBox& box, glm::vec3 p, glm::vec3 r)
 void probe_lighting_batch_reference(const ProbeView& probe, const ProbeInputs& in, float* r, float* g, float* b) {
     const CubeMap* chain = probe.specular;
     const int levels = chain ? int(chain->levels.size()) : 0;
-    const EnvBrdfLut* lut = probe.env_brdf == EnvBrdfMode::SplitSum ? (probe.lut ? probe.lut : &env_brdf_lut()) : nullptr;
+    const EnvBrdfLut* lut = probe.env_brdf == EnvBrdfMode::SplitSum ? (probe.lut ? probe.lut : &env_brdf_lut())
+                                                                    : nullptr;
     for (size_t k = 0; k < in.count; ++k) {
         glm::vec3 n, v;
         unit_normal_and_view(in, k, n, v);
@@ -535,7 +536,8 @@ void probe_lighting_batch_reference(const ProbeView& probe, const ProbeInputs& i
             const float roughness_raw = in.roughness[k];
             const float roughness = roughness_raw > 0.0f ? (roughness_raw < 1.0f ? roughness_raw : 1.0f) : 0.0f;
             const glm::vec3 l = sample_cube_lod(*chain, dir, lod_for_roughness(roughness, levels));
-            const glm::vec2 sb = lut ? env_brdf_split_sum(*lut, n_dot_v, roughness) : env_brdf_analytic(n_dot_v, roughness);
+            const glm::vec2 sb = lut ? env_brdf_split_sum(*lut, n_dot_v, roughness)
+                                     : env_brdf_analytic(n_dot_v, roughness);
             const float f0 = 0.08f * in.specular[k];  // UE4 convention (spec 2.3)
             const float env = f0 * sb.x + sb.y;
             const float ks_env = in.k_s * env;

@@ -79,8 +79,8 @@ glm::vec3 sh9_irradiance(const SH9& sh, glm::vec3 n);
 // Environment BRDF, split sum (Karis 2013): integral f_CT n.l over the hemisphere for a white
 // environment = F0 * scale + bias, tabulated over (n.v, R).
 struct EnvBrdfLut {
-    int size = 0;                      // size x size entries
-    std::vector<glm::vec2> scale_bias; // [row = R index][column = n.v index], both in [0, 1]
+    int size = 0;                       // size x size entries
+    std::vector<glm::vec2> scale_bias;  // [row = R index][column = n.v index], both in [0, 1]
 };
 // The table, computed once per process (deterministic, Hammersley GGX samples, the spec's
 // height-correlated Smith V), size 32; entries at n.v = (i + 0.5) / size, R = (j + 0.5) / size.
@@ -109,7 +109,7 @@ struct ProbeView {
     const SH9* irradiance = nullptr;
     ProbeBox box;
     EnvBrdfMode env_brdf = EnvBrdfMode::SplitSum;
-    const EnvBrdfLut* lut = nullptr;    // for SplitSum
+    const EnvBrdfLut* lut = nullptr;  // for SplitSum
 };
 
 // Per-point inputs of the probe pass, structure of arrays: world position, normal, vector to

@@ -92,16 +92,15 @@ HWY_INLINE void FaceSt(DF df, VF dx, VF dy, VF dz, VI& face, VF& s, VF& t) {
     const VF ma = hn::IfThenElse(sel_x, ax, hn::IfThenElse(sel_y, ay, az));
     const VF sc = hn::IfThenElse(sel_x, hn::IfThenElse(pos_x, hn::Neg(dz), dz),
                                  hn::IfThenElse(sel_y, dx, hn::IfThenElse(pos_z, dx, hn::Neg(dx))));
-    const VF tc = hn::IfThenElse(sel_x, hn::Neg(dy),
-                                 hn::IfThenElse(sel_y, hn::IfThenElse(pos_y, dz, hn::Neg(dz)), hn::Neg(dy)));
+    const VF tc =
+        hn::IfThenElse(sel_x, hn::Neg(dy), hn::IfThenElse(sel_y, hn::IfThenElse(pos_y, dz, hn::Neg(dz)), hn::Neg(dy)));
     s = ClampSt(df, hn::Mul(hn::Add(hn::Div(sc, ma), one), half));
     t = ClampSt(df, hn::Mul(hn::Add(hn::Div(tc, ma), one), half));
 }
 
 // probe.cpp's bilinear on each lane's own level: coordinates in lanes, the 4 x 3 texel
 // values by per-lane loads (zeros where the level is not usable), the blend in lanes.
-HWY_INLINE void Bilinear(DF df, const Chain& chain, VI level, VI face, VF s, VF t, VF& out_x, VF& out_y,
-                         VF& out_z) {
+HWY_INLINE void Bilinear(DF df, const Chain& chain, VI level, VI face, VF s, VF t, VF& out_x, VF& out_y, VF& out_z) {
     const DI di;
     const size_t N = hn::Lanes(df);
     HWY_ALIGN int32_t lev[kMaxLanes];
@@ -149,8 +148,7 @@ HWY_INLINE void Bilinear(DF df, const Chain& chain, VI level, VI face, VF s, VF 
 }
 
 // probe.cpp's sample_cube_lod: c0 where the fraction is 0, else c0 (1 - f) + c1 f.
-HWY_INLINE void SampleLod(DF df, const Chain& chain, VF dx, VF dy, VF dz, VF lod, VF& out_x, VF& out_y,
-                          VF& out_z) {
+HWY_INLINE void SampleLod(DF df, const Chain& chain, VF dx, VF dy, VF dz, VF lod, VF& out_x, VF& out_y, VF& out_z) {
     const DI di;
     VI face;
     VF s, t;
@@ -181,8 +179,9 @@ HWY_INLINE void BoxCorrect(DF df, const ProbeBox& box, VF px, VF py, VF pz, VF& 
     const VF zero = hn::Zero(df), inf = hn::Set(df, HUGE_VALF);
     const VF lo_x = hn::Set(df, box.box_min.x), lo_y = hn::Set(df, box.box_min.y), lo_z = hn::Set(df, box.box_min.z);
     const VF hi_x = hn::Set(df, box.box_max.x), hi_y = hn::Set(df, box.box_max.y), hi_z = hn::Set(df, box.box_max.z);
-    const MF inside = hn::And(hn::And(hn::And(hn::Ge(px, lo_x), hn::Le(px, hi_x)), hn::And(hn::Ge(py, lo_y), hn::Le(py, hi_y))),
-                              hn::And(hn::Ge(pz, lo_z), hn::Le(pz, hi_z)));
+    const MF inside =
+        hn::And(hn::And(hn::And(hn::Ge(px, lo_x), hn::Le(px, hi_x)), hn::And(hn::Ge(py, lo_y), hn::Le(py, hi_y))),
+                hn::And(hn::Ge(pz, lo_z), hn::Le(pz, hi_z)));
     const auto axis = [&](VF pc, VF rc, VF loc, VF hic) {
         const MF up = hn::Gt(rc, zero);
         const VF q = hn::Div(hn::IfThenElse(up, hn::Sub(hic, pc), hn::Sub(loc, pc)), rc);
@@ -358,9 +357,9 @@ void ProbeBatch(const ProbeView& probe, const Chain& chain, const ProbeInputs& i
     job.box = box.parallax && box.box_max.x > box.box_min.x && box.box_max.y > box.box_min.y &&
               box.box_max.z > box.box_min.z;
     job.k_d = in.k_d, job.k_s = in.k_s;
-    const Streams s = {{in.wx, in.wy, in.wz, in.nx, in.ny, in.nz, in.vx, in.vy, in.vz, in.cr, in.cg, in.cb,
-                        in.roughness, in.specular},
-                       {r, g, b}};
+    const Streams s = {
+        {in.wx, in.wy, in.wz, in.nx, in.ny, in.nz, in.vx, in.vy, in.vz, in.cr, in.cg, in.cb, in.roughness, in.specular},
+        {r, g, b}};
     float* const out[3] = {r, g, b};
     size_t k = 0;
     for (; k + N <= in.count; k += N) {

@@ -65,7 +65,7 @@ SurfaceMixDouble wet_surface_mix_double(const WetParams& params, double M, const
     const glm::dvec3 dark = glm::dvec3(params.dark_color);
     const glm::dvec3 t = beta * dark + (1.0 - beta) * base_color;  // T = beta A + (1 - beta) B
     SurfaceMixDouble mix;
-    mix.color = (1.0 - M) * base_color + M * t;                                        // C
+    mix.color = (1.0 - M) * base_color + M * t;                                                   // C
     mix.roughness = (1.0 - M) * double(params.roughness_dry) + M * double(params.roughness_wet);  // R
     mix.specular = (1.0 - M) * double(params.specular_dry) + M * double(params.specular_wet);     // S
     return mix;

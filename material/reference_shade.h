@@ -46,7 +46,6 @@ glm::dvec3 brdf_cos_double(const glm::dvec3& n, const glm::dvec3& v, const glm::
 // length; degenerate ones fall back as in shade.cpp (zero normal: n = v; zero view: v = n;
 // both: +Z).
 glm::dvec3 analytic_radiance_double(const AnalyticLighting& lighting, glm::dvec3 n, glm::dvec3 v,
-                                    const glm::dvec3& color, double roughness, double specular, double k_d,
-                                    double k_s);
+                                    const glm::dvec3& color, double roughness, double specular, double k_d, double k_s);
 
 }  // namespace wc

@@ -34,11 +34,11 @@ struct ShadeQuality {
 // Inputs for n points, structure of arrays. Normals and view vectors need not be unit length.
 struct ShadeInputs {
     size_t count = 0;
-    const float *u = nullptr, *v = nullptr;                 // TEXCOORD_0 (mask uv)
-    const float *px = nullptr, *py = nullptr, *pz = nullptr; // object-space p (noise domain)
-    const float *nx = nullptr, *ny = nullptr, *nz = nullptr; // world-space normal
-    const float *vx = nullptr, *vy = nullptr, *vz = nullptr; // world-space vector to the viewer
-    const float *br = nullptr, *bg = nullptr, *bb = nullptr; // base colour B, linear
+    const float *u = nullptr, *v = nullptr;                   // TEXCOORD_0 (mask uv)
+    const float *px = nullptr, *py = nullptr, *pz = nullptr;  // object-space p (noise domain)
+    const float *nx = nullptr, *ny = nullptr, *nz = nullptr;  // world-space normal
+    const float *vx = nullptr, *vy = nullptr, *vz = nullptr;  // world-space vector to the viewer
+    const float *br = nullptr, *bg = nullptr, *bb = nullptr;  // base colour B, linear
     // Optional: M per point, already computed (the profiler times the mask kernels apart);
     // the wet kernels then skip D and w_P(t). Null: computed here.
     const float* mask = nullptr;
@@ -69,11 +69,11 @@ struct DryParams {
 // Wet cloth, analytic mode: D (2.1), w_P(t) (2.2), M, C, R, S and the BRDF (2.3):
 // L_o = sum_lights f(l, v) E max(n.l, 0) + L_a C. Honours in.quality (both options).
 void shade_wet_batch_reference(const WetParams& params, const WetFrame& frame, const AnalyticLighting& lighting,
-                     const ShadeInputs& in, const ShadeOutputs& out);
+                               const ShadeInputs& in, const ShadeOutputs& out);
 
 // Dry material, analytic mode: same lighting with C = B, R = roughness, S = specular.
 // Honours in.quality.fast_smith (mask_filter has nothing to filter here).
 void shade_dry_batch_reference(const DryParams& params, const AnalyticLighting& lighting, const ShadeInputs& in,
-                     const ShadeOutputs& out);
+                               const ShadeOutputs& out);
 
 }  // namespace wc

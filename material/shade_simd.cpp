@@ -45,8 +45,7 @@ using shade_simd_detail::ShadeJob;
 #if HWY_TARGET == HWY_SCALAR
 
 // One lane: the scalar reference is the kernel.
-void ShadeBatch(const ShadeJob& job, const AnalyticLighting& lighting, const ShadeInputs& in,
-                const ShadeOutputs& out) {
+void ShadeBatch(const ShadeJob& job, const AnalyticLighting& lighting, const ShadeInputs& in, const ShadeOutputs& out) {
     if (job.wet)
         shade_wet_batch_reference(*job.wet, *job.frame, lighting, in, out);
     else
@@ -61,9 +60,9 @@ void ShadeBatch(const ShadeJob& job, const AnalyticLighting& lighting, const Sha
 // Spec 2.3 analytic lighting, shade.cpp's analytic_radiance with brdf.cpp's brdf_cos and
 // specular_lobe inlined: sum_i (k_d C / pi + k_s D V F) max(n.l_i, 0) E_i + L_a C, for unit n
 // and v and the per-lane material: colour C (cx, cy, cz), perceptual roughness R and specular S.
-HWY_INLINE void Radiance(DF df, const AnalyticLighting& lighting, VF nx, VF ny, VF nz, VF vx, VF vy, VF vz,
-                         VF cx, VF cy, VF cz, VF roughness, VF specular, float k_d, float k_s,
-                         bool fast_smith, VF& out_x, VF& out_y, VF& out_z) {
+HWY_INLINE void Radiance(DF df, const AnalyticLighting& lighting, VF nx, VF ny, VF nz, VF vx, VF vy, VF vz, VF cx,
+                         VF cy, VF cz, VF roughness, VF specular, float k_d, float k_s, bool fast_smith, VF& out_x,
+                         VF& out_y, VF& out_z) {
     const VF zero = hn::Zero(df), one = hn::Set(df, 1.0f);
     const VF pi = hn::Set(df, kPi);
     // ggx_alpha: a = R^2, floored (a NaN R also gives the floor).
@@ -138,8 +137,8 @@ struct Streams {
 // One vector of points starting at k: unit n and v (shade.cpp's unit_normal_and_view), the
 // surface (colour c, roughness, specular), the radiance (lo).
 HWY_INLINE void ShadeVector(DF df, const ShadeJob& job, const AnalyticLighting& lighting, const Streams& s,
-                            const float* M, size_t k, bool fast_smith, VF& cx, VF& cy, VF& cz,
-                            VF& roughness, VF& specular, VF& lo_x, VF& lo_y, VF& lo_z) {
+                            const float* M, size_t k, bool fast_smith, VF& cx, VF& cy, VF& cz, VF& roughness,
+                            VF& specular, VF& lo_x, VF& lo_y, VF& lo_z) {
     VF ux = hn::LoadU(df, s.nx + k), uy = hn::LoadU(df, s.ny + k), uz = hn::LoadU(df, s.nz + k);
     VF wx = hn::LoadU(df, s.vx + k), wy = hn::LoadU(df, s.vy + k), wz = hn::LoadU(df, s.vz + k);
     const MF has_n = Normalize(df, ux, uy, uz);  // (ux, uy, uz): the unit normal where has_n
@@ -180,8 +179,8 @@ HWY_INLINE void ShadeVector(DF df, const ShadeJob& job, const AnalyticLighting& 
         k_d = job.dry->k_d;
         k_s = job.dry->k_s;
     }
-    Radiance(df, lighting, nx, ny, nz, vx, vy, vz, cx, cy, cz, roughness, specular, k_d, k_s, fast_smith,
-             lo_x, lo_y, lo_z);
+    Radiance(df, lighting, nx, ny, nz, vx, vy, vz, cx, cy, cz, roughness, specular, k_d, k_s, fast_smith, lo_x, lo_y,
+             lo_z);
 }
 
 // Points per block: the mask kernels' block size.
@@ -189,8 +188,7 @@ constexpr size_t kBlock = 256;
 // Lanes of the widest vector any target has (SVE's 2048 bits).
 constexpr size_t kMaxLanes = 64;
 
-void ShadeBatch(const ShadeJob& job, const AnalyticLighting& lighting, const ShadeInputs& in,
-                const ShadeOutputs& out) {
+void ShadeBatch(const ShadeJob& job, const AnalyticLighting& lighting, const ShadeInputs& in, const ShadeOutputs& out) {
     const DF df;
     const size_t N = hn::Lanes(df);
     HWY_ALIGN float M[kBlock];
@@ -201,12 +199,11 @@ void ShadeBatch(const ShadeJob& job, const AnalyticLighting& lighting, const Sha
         if (job.wet && in.mask) {
             std::memcpy(M, in.mask + base, m * sizeof(float));
         } else if (job.wet && filter) {
-            mask_M_filtered_batch_simd(*job.wet, *job.frame, in.u + base, in.v + base, in.dudx + base,
-                                  in.dvdx + base, in.dudy + base, in.dvdy + base, in.px + base,
-                                  in.py + base, in.pz + base, M, m);
+            mask_M_filtered_batch_simd(*job.wet, *job.frame, in.u + base, in.v + base, in.dudx + base, in.dvdx + base,
+                                       in.dudy + base, in.dvdy + base, in.px + base, in.py + base, in.pz + base, M, m);
         } else if (job.wet) {
-            mask_M_batch_simd(*job.wet, *job.frame, in.u + base, in.v + base, in.px + base,
-                         in.py + base, in.pz + base, M, m);
+            mask_M_batch_simd(*job.wet, *job.frame, in.u + base, in.v + base, in.px + base, in.py + base, in.pz + base,
+                              M, m);
         } else {
             std::fill(M, M + m, 0.0f);
         }
@@ -271,14 +268,13 @@ namespace wc {
 
 HWY_EXPORT(ShadeBatch);
 
-void shade_wet_batch_simd(const WetParams& params, const WetFrame& frame,
-                          const AnalyticLighting& lighting, const ShadeInputs& in,
-                          const ShadeOutputs& out) {
+void shade_wet_batch_simd(const WetParams& params, const WetFrame& frame, const AnalyticLighting& lighting,
+                          const ShadeInputs& in, const ShadeOutputs& out) {
     HWY_DYNAMIC_DISPATCH(ShadeBatch)(shade_simd_detail::ShadeJob{&params, &frame, nullptr}, lighting, in, out);
 }
 
-void shade_dry_batch_simd(const DryParams& params, const AnalyticLighting& lighting,
-                          const ShadeInputs& in, const ShadeOutputs& out) {
+void shade_dry_batch_simd(const DryParams& params, const AnalyticLighting& lighting, const ShadeInputs& in,
+                          const ShadeOutputs& out) {
     HWY_DYNAMIC_DISPATCH(ShadeBatch)(shade_simd_detail::ShadeJob{nullptr, nullptr, &params}, lighting, in, out);
 }
 

@@ -17,11 +17,10 @@
 
 namespace wc {
 
-void shade_wet_batch_simd(const WetParams& params, const WetFrame& frame,
-                          const AnalyticLighting& lighting, const ShadeInputs& in,
-                          const ShadeOutputs& out);
-
-void shade_dry_batch_simd(const DryParams& params, const AnalyticLighting& lighting,
+void shade_wet_batch_simd(const WetParams& params, const WetFrame& frame, const AnalyticLighting& lighting,
                           const ShadeInputs& in, const ShadeOutputs& out);
+
+void shade_dry_batch_simd(const DryParams& params, const AnalyticLighting& lighting, const ShadeInputs& in,
+                          const ShadeOutputs& out);
 
 }  // namespace wc

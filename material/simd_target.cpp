@@ -59,31 +59,17 @@ SimdTarget describe(int64_t id) {
     t.name = hwy::TargetName(id);
     switch (id) {
 #if HWY_ARCH_X86
-        case HWY_AVX3_DL:
-            t.vector_bits = 512;
-            return t;
-        case HWY_AVX3:
-            t.vector_bits = 512;
-            return t;
-        case HWY_AVX2:
-            t.vector_bits = 256;
-            return t;
+        case HWY_AVX3_DL: t.vector_bits = 512; return t;
+        case HWY_AVX3: t.vector_bits = 512; return t;
+        case HWY_AVX2: t.vector_bits = 256; return t;
         case HWY_SSE4:
-        case HWY_SSSE3:
-            t.vector_bits = 128;
-            return t;
+        case HWY_SSSE3: t.vector_bits = 128; return t;
 #endif
 #if HWY_ARCH_ARM
-        case HWY_NEON:
-            t.vector_bits = 128;
-            return t;
+        case HWY_NEON: t.vector_bits = 128; return t;
 #endif
-        case HWY_EMU128:
-            t.vector_bits = 128;
-            return t;
-        case HWY_SCALAR:
-            t.vector_bits = 32;
-            return t;
+        case HWY_EMU128: t.vector_bits = 128; return t;
+        case HWY_SCALAR: t.vector_bits = 32; return t;
         default: {
             hwy::SetSupportedTargetsForTest(id);
             const SimdTarget d = describe_active(id);

@@ -12,9 +12,9 @@ namespace wc {
 
 // One instruction-set target compiled into these kernels and runnable on this CPU.
 struct SimdTarget {
-    int64_t id = 0;            // Highway target bit (HWY_AVX3_DL, HWY_SSE4, ...)
-    const char* name = "";     // "AVX3_DL", "AVX3", "AVX2", "SSE4", "SSSE3", "SCALAR", ...
-    int vector_bits = 0;       // width of a float vector: 512, 256, 128; 32 for SCALAR
+    int64_t id = 0;         // Highway target bit (HWY_AVX3_DL, HWY_SSE4, ...)
+    const char* name = "";  // "AVX3_DL", "AVX3", "AVX2", "SSE4", "SSSE3", "SCALAR", ...
+    int vector_bits = 0;    // width of a float vector: 512, 256, 128; 32 for SCALAR
 };
 
 // The targets this build has and this CPU runs, best first (what dispatch would pick first).

@@ -18,8 +18,7 @@ WetFrame make_wet_frame(const WetParams& params, double t) {
     const double drift[3] = {params.drift.x, params.drift.y, params.drift.z};
     for (int i = 0; i < 3; ++i) {
         // F_a s_i t in double: in float it would keep only ~7 digits, and t is unbounded.
-        const LatticeSplit split =
-            split_lattice(static_cast<double>(params.anim_frequency) * drift[i] * t);
+        const LatticeSplit split = split_lattice(static_cast<double>(params.anim_frequency) * drift[i] * t);
         frame.offset_i[i] = split.i;
         frame.offset_f[i] = split.frac;
     }
@@ -54,9 +53,8 @@ double mask_D_double(const WetParams& params, double u, double v) {
 // as lattice part + fraction, so F_a p + fraction stays small and accurate in float.
 float moving_term(const WetParams& params, const WetFrame& frame, glm::vec3 p) {
     const float fa = params.anim_frequency;
-    return n01(noise3_lattice(frame.offset_i[0], frame.offset_i[1], frame.offset_i[2],
-                              fa * p.x + frame.offset_f[0], fa * p.y + frame.offset_f[1],
-                              fa * p.z + frame.offset_f[2]));
+    return n01(noise3_lattice(frame.offset_i[0], frame.offset_i[1], frame.offset_i[2], fa * p.x + frame.offset_f[0],
+                              fa * p.y + frame.offset_f[1], fa * p.z + frame.offset_f[2]));
 }
 
 double moving_term_double(const WetParams& params, double t, double px, double py, double pz) {
@@ -75,14 +73,11 @@ float static_term(const WetParams& params, glm::vec3 p) {
 
 double static_term_double(const WetParams& params, double px, double py, double pz) {
     const double fa = params.anim_frequency;
-    return std::pow(n01_double(noise3_double(fa * px, fa * py, fa * pz)),
-                    static_cast<double>(params.f));
+    return std::pow(n01_double(noise3_double(fa * px, fa * py, fa * pz)), static_cast<double>(params.f));
 }
 
 // Paper 2.2: w_P(t) = (t + moving) - static.
-float mask_threshold(float t, float moving, float static_value) {
-    return (t + moving) - static_value;
-}
+float mask_threshold(float t, float moving, float static_value) { return (t + moving) - static_value; }
 
 // Paper 2.1: M = 1 - D where 0 <= D <= w, else 0.
 float mask_M(float D, float w) { return (D >= 0.0f && D <= w) ? 1.0f - D : 0.0f; }

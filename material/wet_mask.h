@@ -14,7 +14,7 @@ namespace wc {
 // double and split into an integer lattice part (mod 256) and a float fraction, so neither
 // drift nor blockiness appears as t grows (spec "Large coordinates").
 struct WetFrame {
-    float time = 0.0f;           // t, as the float that enters w = (t + moving) - static
+    float time = 0.0f;  // t, as the float that enters w = (t + moving) - static
     int32_t offset_i[3] = {0, 0, 0};
     float offset_f[3] = {0, 0, 0};
 };

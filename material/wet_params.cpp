@@ -41,8 +41,7 @@ struct Field {
     glm::vec3 WetParams::*vec3 = nullptr;
 };
 
-constexpr Field number(std::string_view name, float WetParams::*member, double lo, double hi,
-                       bool lo_open = false) {
+constexpr Field number(std::string_view name, float WetParams::*member, double lo, double hi, bool lo_open = false) {
     return {name, Kind::kNumber, lo, hi, lo_open, member, nullptr, nullptr};
 }
 constexpr Field integer(std::string_view name, int WetParams::*member, double lo, double hi) {
@@ -120,8 +119,7 @@ std::optional<float> parse_component(std::string_view text) {
     text = trim(text);
     if (text.empty()) return std::nullopt;
     double x = 0.0;
-    const auto [end, error] =
-        std::from_chars(text.data(), text.data() + text.size(), x, std::chars_format::general);
+    const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), x, std::chars_format::general);
     if (error != std::errc() || end != text.data() + text.size()) return std::nullopt;
     if (!(std::fabs(x) <= std::numeric_limits<float>::max())) return std::nullopt;
     return static_cast<float>(x);
@@ -161,15 +159,9 @@ std::string set_wet_param(WetParams& params, std::string_view name, std::string_
         rest = comma == std::string_view::npos ? std::string_view() : rest.substr(comma + 1);
     }
     switch (field->kind) {
-        case Kind::kNumber:
-            params.*(field->number) = parsed[0];
-            break;
-        case Kind::kInteger:
-            params.*(field->integer) = static_cast<int>(parsed[0]);
-            break;
-        case Kind::kVec3:
-            params.*(field->vec3) = glm::vec3(parsed[0], parsed[1], parsed[2]);
-            break;
+        case Kind::kNumber: params.*(field->number) = parsed[0]; break;
+        case Kind::kInteger: params.*(field->integer) = static_cast<int>(parsed[0]); break;
+        case Kind::kVec3: params.*(field->vec3) = glm::vec3(parsed[0], parsed[1], parsed[2]); break;
     }
     return "";
 }

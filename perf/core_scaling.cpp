@@ -37,7 +37,9 @@ void memory_kernel(std::vector<float>& buffer) {
     g_sink = uint64_t(buffer[buffer.size() / 2]);
 }
 
-double ms_of(Clock::time_point start) { return std::chrono::duration<double, std::milli>(Clock::now() - start).count(); }
+double ms_of(Clock::time_point start) {
+    return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+}
 
 double median(std::vector<double> v) {
     std::sort(v.begin(), v.end());

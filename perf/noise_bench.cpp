@@ -49,8 +49,8 @@ struct Shading {
     explicit Shading(size_t n) {
         std::mt19937 rng(7);
         std::uniform_real_distribution<float> unit(0.0f, 1.0f), signed_unit(-1.0f, 1.0f);
-        for (auto* a : {&u, &v, &px, &py, &pz, &nx, &ny, &nz, &vx, &vy, &vz, &br, &bg, &bb, &dudx, &dvdx, &dudy,
-                        &dvdy, &r, &g, &b, &mask})
+        for (auto* a : {&u,  &v,  &px, &py,   &pz,   &nx,   &ny,   &nz, &vx, &vy, &vz,
+                        &br, &bg, &bb, &dudx, &dvdx, &dudy, &dvdy, &r,  &g,  &b,  &mask})
             a->resize(n);
         for (size_t k = 0; k < n; ++k) {
             // A metre-sized cloth: uv over [0, 1), object-space points in [-1, 1]^3, normals
@@ -105,22 +105,21 @@ int run_bench_noise(size_t points, FILE* out) {
         noise3_batch_simd(x.data(), y.data(), z.data(), result.data(), check);
         for (size_t k = 0; k < check; ++k)
             if (!(result[k] == noise3(x[k], y[k], z[k]))) {
-                std::fprintf(out, "bench-noise: target %s differs from the scalar noise3 at point %zu\n",
-                             target.name, k);
+                std::fprintf(out, "bench-noise: target %s differs from the scalar noise3 at point %zu\n", target.name,
+                             k);
                 return 1;
             }
-        const double noise3_ns = median_ns(points, runs, [&] {
-            noise3_batch_simd(x.data(), y.data(), z.data(), result.data(), points);
-        });
-        const double mask2d_ns = median_ns(points, runs, [&] {
-            noise2_slice_simd(x.data(), y.data(), result.data(), points);
-        });
+        const double noise3_ns =
+            median_ns(points, runs, [&] { noise3_batch_simd(x.data(), y.data(), z.data(), result.data(), points); });
+        const double mask2d_ns =
+            median_ns(points, runs, [&] { noise2_slice_simd(x.data(), y.data(), result.data(), points); });
         // Fewer runs of the one-lane SCALAR shading (about 0.1 s each at 10^6 points).
         const int shade_runs = target.vector_bits > 32 ? runs : 3;
         const auto shade_with = [&](ShadeQuality quality) {
             ShadeInputs in = shading.in;
             in.quality = quality;
-            return median_ns(points, shade_runs, [&] { shade_wet_batch_simd(params, frame, lighting, in, shading.out); });
+            return median_ns(points, shade_runs,
+                             [&] { shade_wet_batch_simd(params, frame, lighting, in, shading.out); });
         };
         const double shade_ns = shade_with({});
         // The quality options (shade.h ShadeQuality): the fast Smith-GGX V, and the print edge
@@ -130,8 +129,7 @@ int run_bench_noise(size_t points, FILE* out) {
         std::fprintf(out,
                      "target=%s bits=%d noise3_ns=%.3f mask2d_ns=%.3f shade_batch_ns=%.3f "
                      "shade_fast_smith_ns=%.3f shade_filtered_ns=%.3f\n",
-                     target.name, target.vector_bits, noise3_ns, mask2d_ns, shade_ns, shade_fast_ns,
-                     shade_filtered_ns);
+                     target.name, target.vector_bits, noise3_ns, mask2d_ns, shade_ns, shade_fast_ns, shade_filtered_ns);
         std::fflush(out);
     }
     return 0;

@@ -39,9 +39,8 @@ std::string data_path(const std::string& relative) {
 
 std::string temp_dir(const std::string& tag) {
     static std::atomic<int> counter{0};
-    std::filesystem::path p = std::filesystem::temp_directory_path() /
-                              ("wetcloth-test-" + std::to_string(::getpid()) + "-" + tag + "-" +
-                               std::to_string(counter++));
+    std::filesystem::path p = std::filesystem::temp_directory_path() / ("wetcloth-test-" + std::to_string(::getpid()) +
+                                                                        "-" + tag + "-" + std::to_string(counter++));
     std::filesystem::remove_all(p);
     std::filesystem::create_directories(p);
     return p.string();

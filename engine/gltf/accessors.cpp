@@ -44,11 +44,15 @@ Accessor Loader::accessor(int index, const std::string& what, const AttributeRul
     const std::string name = "accessor " + std::to_string(index) + " (" + what + ")";
     if (a.sparse.isSparse) fail(name + " is sparse, which is not supported");
     if (a.count == 0) fail(name + " has count 0");
-    if (a.count > limit) fail(name + " declares " + std::to_string(a.count) + " elements, over the limit of " + std::to_string(limit));
+    if (a.count > limit)
+        fail(name + " declares " + std::to_string(a.count) + " elements, over the limit of " + std::to_string(limit));
     if (a.type != rule.type) fail(name + " has type " + type_name(a.type) + ", expected " + type_name(rule.type));
-    const bool as_float = std::find(rule.float_like.begin(), rule.float_like.end(), a.componentType) != rule.float_like.end();
-    const bool as_uint = std::find(rule.integer_like.begin(), rule.integer_like.end(), a.componentType) != rule.integer_like.end();
-    if (!as_float && !as_uint) fail(name + " has component type " + component_name(a.componentType) + ", which is not accepted here");
+    const bool as_float = std::find(rule.float_like.begin(), rule.float_like.end(), a.componentType) !=
+                          rule.float_like.end();
+    const bool as_uint = std::find(rule.integer_like.begin(), rule.integer_like.end(), a.componentType) !=
+                         rule.integer_like.end();
+    if (!as_float && !as_uint)
+        fail(name + " has component type " + component_name(a.componentType) + ", which is not accepted here");
     if (as_float && a.componentType != TINYGLTF_COMPONENT_TYPE_FLOAT && !a.normalized) {
         fail(name + " has " + component_name(a.componentType) + " components that are not normalized");
     }
@@ -68,13 +72,15 @@ Accessor Loader::accessor(int index, const std::string& what, const AttributeRul
     const tinygltf::Buffer& buffer = model_.buffers[static_cast<size_t>(view.buffer)];
     const uint64_t have = buffer.data.size();
     if (view.byteOffset > have || view.byteLength > have - view.byteOffset) {
-        fail("bufferView " + std::to_string(a.bufferView) + " lies outside buffer " + std::to_string(view.buffer) + " (" +
-             std::to_string(have) + " bytes loaded)");
+        fail("bufferView " + std::to_string(a.bufferView) + " lies outside buffer " + std::to_string(view.buffer) +
+             " (" + std::to_string(have) + " bytes loaded)");
     }
-    const uint64_t element = uint64_t(tinygltf::GetComponentSizeInBytes(static_cast<uint32_t>(a.componentType))) * out.components;
+    const uint64_t element =
+        uint64_t(tinygltf::GetComponentSizeInBytes(static_cast<uint32_t>(a.componentType))) * out.components;
     const uint64_t stride = view.byteStride ? view.byteStride : element;
     if (view.byteStride && (view.byteStride < element || view.byteStride > 252)) {
-        fail(name + " has byteStride " + std::to_string(view.byteStride) + " for elements of " + std::to_string(element) + " bytes");
+        fail(name + " has byteStride " + std::to_string(view.byteStride) + " for elements of " +
+             std::to_string(element) + " bytes");
     }
     // count <= 2^27 and stride <= 252, so this cannot overflow.
     const uint64_t need = (a.count - 1) * stride + element;
@@ -114,12 +120,14 @@ std::vector<glm::uvec4> Loader::read_uvec4(const Accessor& a) {
 // Running totals over the whole scene against kMaxVertices and kMaxIndices.
 void Loader::count_vertices(uint64_t n) {
     total_vertices_ += n;
-    if (total_vertices_ > kMaxVertices) fail("the scene has more than " + std::to_string(kMaxVertices) + " vertices in total");
+    if (total_vertices_ > kMaxVertices)
+        fail("the scene has more than " + std::to_string(kMaxVertices) + " vertices in total");
 }
 
 void Loader::count_indices(uint64_t n) {
     total_indices_ += n;
-    if (total_indices_ > kMaxIndices) fail("the scene has more than " + std::to_string(kMaxIndices) + " indices in total");
+    if (total_indices_ > kMaxIndices)
+        fail("the scene has more than " + std::to_string(kMaxIndices) + " indices in total");
 }
 
 template std::vector<glm::vec<2, float>> Loader::read_floats<2>(const Accessor& a);

@@ -52,7 +52,8 @@ Scene Loader::run() {
 void Loader::fail(const std::string& problem) const { wc::fail(path_ + ": " + problem); }
 
 void Loader::warn(const std::string& problem) {
-    if (warned_.insert(problem).second) std::fprintf(stderr, "wetcloth: warning: %s: %s\n", path_.c_str(), problem.c_str());
+    if (warned_.insert(problem).second)
+        std::fprintf(stderr, "wetcloth: warning: %s: %s\n", path_.c_str(), problem.c_str());
 }
 
 }  // namespace gltf

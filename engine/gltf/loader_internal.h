@@ -30,9 +30,9 @@ namespace fs = std::filesystem;
 using json = nlohmann::json;
 
 // Limits on hostile input, checked before anything of that size is allocated.
-constexpr size_t kMaxFileBytes = size_t{1} << 30;      // each file: the scene, a buffer, an image
-constexpr uint64_t kMaxVertices = uint64_t{1} << 27;   // all meshes together, after unwelding
-constexpr uint64_t kMaxIndices = uint64_t{1} << 27;    // all meshes together
+constexpr size_t kMaxFileBytes = size_t{1} << 30;     // each file: the scene, a buffer, an image
+constexpr uint64_t kMaxVertices = uint64_t{1} << 27;  // all meshes together, after unwelding
+constexpr uint64_t kMaxIndices = uint64_t{1} << 27;   // all meshes together
 constexpr int kMaxNodeDepth = 256;
 constexpr uint32_t kMaxImageSide = 16384;
 constexpr uint64_t kMaxImagePixels = uint64_t{1} << 24;  // 16 Mpx: 256 MiB as float RGBA plus mips
@@ -178,7 +178,8 @@ private:
     static bool json_as_text(const json& v, std::string* out);
     void read_wet_params(const json& wet, Material& m, const std::string& label);
     int texture_for_image(int image_index, const std::string& label);
-    static Texture texture_from_rgba16_srgb(std::string name, int width, int height, const std::vector<unsigned char>& data);
+    static Texture texture_from_rgba16_srgb(std::string name, int width, int height,
+                                            const std::vector<unsigned char>& data);
     static bool number_array(const tinygltf::Value& v, size_t n, double* out);
     void read_sampler(int texture_index, int sampler_index, TextureRef& ref) const;
     glm::mat3 texture_transform(const tinygltf::Value& tt, const std::string& label, int* tex_coord) const;

@@ -23,7 +23,9 @@ bool is_png(const std::vector<unsigned char>& b) {
     static const unsigned char sig[8] = {0x89, 'P', 'N', 'G', 0x0D, 0x0A, 0x1A, 0x0A};
     return b.size() >= 8 && std::memcmp(b.data(), sig, 8) == 0;
 }
-bool is_jpeg(const std::vector<unsigned char>& b) { return b.size() >= 3 && b[0] == 0xFF && b[1] == 0xD8 && b[2] == 0xFF; }
+bool is_jpeg(const std::vector<unsigned char>& b) {
+    return b.size() >= 3 && b[0] == 0xFF && b[1] == 0xD8 && b[2] == 0xFF;
+}
 
 // Declared pixel size from the PNG IHDR or the JPEG SOF header, read before decoding so a
 // tiny file that claims a huge image is refused without allocating it. False if not found.
@@ -107,7 +109,8 @@ void Loader::read_wet_params(const json& wet, Material& m, const std::string& la
             fail(label + ": unknown wet_cloth field " + quoted(key) + " (known:" + known + " time)");
         }
         std::string text;
-        if (!json_as_text(v, &text)) fail(label + ": " + key + ": expected a number or an array of numbers, got " + quoted(v.dump()));
+        if (!json_as_text(v, &text))
+            fail(label + ": " + key + ": expected a number or an array of numbers, got " + quoted(v.dump()));
         const std::string problem = set_wet_param(m.wet_params, key, text);
         if (!problem.empty()) fail(label + ": " + one_line(problem));
     }
@@ -146,8 +149,9 @@ int Loader::texture_for_image(int image_index, const std::string& label) {
     std::vector<unsigned char>().swap(bytes);
     if (!ok) fail(what + " cannot be decoded (corrupt or unsupported image data)");
     const size_t pixels = static_cast<size_t>(decoded.width) * static_cast<size_t>(decoded.height);
-    if (decoded.width < 1 || decoded.height < 1 || static_cast<uint64_t>(pixels) > kMaxImagePixels || decoded.component != 4 ||
-        (decoded.bits != 8 && decoded.bits != 16) || decoded.image.size() != pixels * 4 * static_cast<size_t>(decoded.bits / 8)) {
+    if (decoded.width < 1 || decoded.height < 1 || static_cast<uint64_t>(pixels) > kMaxImagePixels ||
+        decoded.component != 4 || (decoded.bits != 8 && decoded.bits != 16) ||
+        decoded.image.size() != pixels * 4 * static_cast<size_t>(decoded.bits / 8)) {
         fail(what + " decoded to an unexpected layout");
     }
     std::string name = image.name.empty() ? (image.uri.rfind("data:", 0) == 0 ? what : image.uri) : image.name;
@@ -163,7 +167,8 @@ int Loader::texture_for_image(int image_index, const std::string& label) {
     return index;
 }
 
-Texture Loader::texture_from_rgba16_srgb(std::string name, int width, int height, const std::vector<unsigned char>& data) {
+Texture Loader::texture_from_rgba16_srgb(std::string name, int width, int height,
+                                         const std::vector<unsigned char>& data) {
     Texture texture;
     texture.name = std::move(name);
     Texture::Level level;
@@ -171,11 +176,14 @@ Texture Loader::texture_from_rgba16_srgb(std::string name, int width, int height
     level.height = height;
     const size_t n = static_cast<size_t>(width) * static_cast<size_t>(height);
     level.texels.resize(n);
-    const auto decode = [](double c) { return static_cast<float>(c <= 0.04045 ? c / 12.92 : std::pow((c + 0.055) / 1.055, 2.4)); };
+    const auto decode = [](double c) {
+        return static_cast<float>(c <= 0.04045 ? c / 12.92 : std::pow((c + 0.055) / 1.055, 2.4));
+    };
     for (size_t i = 0; i < n; ++i) {
         uint16_t v[4];
         std::memcpy(v, &data[8 * i], 8);  // stb returns native-endian 16-bit samples
-        level.texels[i] = glm::vec4(decode(v[0] / 65535.0), decode(v[1] / 65535.0), decode(v[2] / 65535.0), v[3] / 65535.0f);
+        level.texels[i] =
+            glm::vec4(decode(v[0] / 65535.0), decode(v[1] / 65535.0), decode(v[2] / 65535.0), v[3] / 65535.0f);
     }
     texture.levels.push_back(std::move(level));
     build_mip_chain(texture);
@@ -195,7 +203,8 @@ bool Loader::number_array(const tinygltf::Value& v, size_t n, double* out) {
 // The texture's sampler: wrap modes, and point sampling where the filters ask for it.
 void Loader::read_sampler(int texture_index, int sampler_index, TextureRef& ref) const {
     if (static_cast<size_t>(sampler_index) >= model_.samplers.size()) {
-        fail("texture " + std::to_string(texture_index) + " refers to sampler " + std::to_string(sampler_index) + ", which does not exist");
+        fail("texture " + std::to_string(texture_index) + " refers to sampler " + std::to_string(sampler_index) +
+             ", which does not exist");
     }
     const tinygltf::Sampler& s = model_.samplers[static_cast<size_t>(sampler_index)];
     const auto wrap = [&](int mode, const char* axis) {
@@ -203,7 +212,8 @@ void Loader::read_sampler(int texture_index, int sampler_index, TextureRef& ref)
             case TINYGLTF_TEXTURE_WRAP_REPEAT: return WrapMode::Repeat;
             case TINYGLTF_TEXTURE_WRAP_CLAMP_TO_EDGE: return WrapMode::ClampToEdge;
             case TINYGLTF_TEXTURE_WRAP_MIRRORED_REPEAT: return WrapMode::MirroredRepeat;
-            default: fail("sampler " + std::to_string(sampler_index) + " has unknown " + axis + " " + std::to_string(mode));
+            default:
+                fail("sampler " + std::to_string(sampler_index) + " has unknown " + axis + " " + std::to_string(mode));
         }
     };
     ref.wrap_s = wrap(s.wrapS, "wrapS");
@@ -219,11 +229,14 @@ void Loader::read_sampler(int texture_index, int sampler_index, TextureRef& ref)
 // KHR_texture_transform as a UV matrix; its texCoord, when given, replaces *tex_coord.
 glm::mat3 Loader::texture_transform(const tinygltf::Value& tt, const std::string& label, int* tex_coord) const {
     double offset[2] = {0, 0}, scale[2] = {1, 1}, rotation = 0;
-    if (tt.Has("offset") && !number_array(tt.Get("offset"), 2, offset)) fail(label + ": KHR_texture_transform.offset is not 2 finite numbers");
-    if (tt.Has("scale") && !number_array(tt.Get("scale"), 2, scale)) fail(label + ": KHR_texture_transform.scale is not 2 finite numbers");
+    if (tt.Has("offset") && !number_array(tt.Get("offset"), 2, offset))
+        fail(label + ": KHR_texture_transform.offset is not 2 finite numbers");
+    if (tt.Has("scale") && !number_array(tt.Get("scale"), 2, scale))
+        fail(label + ": KHR_texture_transform.scale is not 2 finite numbers");
     if (tt.Has("rotation")) {
         const tinygltf::Value& r = tt.Get("rotation");
-        if (!r.IsNumber() || !std::isfinite(r.GetNumberAsDouble())) fail(label + ": KHR_texture_transform.rotation is not a finite number");
+        if (!r.IsNumber() || !std::isfinite(r.GetNumberAsDouble()))
+            fail(label + ": KHR_texture_transform.rotation is not a finite number");
         rotation = r.GetNumberAsDouble();
     }
     if (tt.Has("texCoord") && tt.Get("texCoord").IsInt()) *tex_coord = tt.Get("texCoord").GetNumberAsInt();
@@ -244,17 +257,20 @@ TextureRef Loader::texture_ref(const tinygltf::TextureInfo& info, const std::str
     }
     const tinygltf::Texture& t = model_.textures[static_cast<size_t>(info.index)];
     if (t.source < 0) {
-        warn(label + ": texture " + std::to_string(info.index) + " has no PNG/JPEG source; the base colour is untextured");
+        warn(label + ": texture " + std::to_string(info.index) +
+             " has no PNG/JPEG source; the base colour is untextured");
         return ref;
     }
     if (static_cast<size_t>(t.source) >= model_.images.size()) {
-        fail("texture " + std::to_string(info.index) + " refers to image " + std::to_string(t.source) + ", which does not exist");
+        fail("texture " + std::to_string(info.index) + " refers to image " + std::to_string(t.source) +
+             ", which does not exist");
     }
     if (t.sampler >= 0) read_sampler(info.index, t.sampler, ref);
     int tex_coord = info.texCoord;
     auto ext = info.extensions.find("KHR_texture_transform");
     if (ext != info.extensions.end()) ref.transform = texture_transform(ext->second, label, &tex_coord);
-    if (tex_coord != 0) warn(label + ": base colour uses TEXCOORD_" + std::to_string(tex_coord) + "; TEXCOORD_0 is used instead");
+    if (tex_coord != 0)
+        warn(label + ": base colour uses TEXCOORD_" + std::to_string(tex_coord) + "; TEXCOORD_0 is used instead");
     ref.texture = texture_for_image(t.source, label);
     return ref;
 }
@@ -268,7 +284,8 @@ void Loader::load_materials() {
         if (!src.name.empty()) label.append(" ").append(quoted(src.name));
         const tinygltf::PbrMetallicRoughness& pbr = src.pbrMetallicRoughness;
         if (pbr.baseColorFactor.size() != 4 || !finite_all(pbr.baseColorFactor) ||
-            std::any_of(pbr.baseColorFactor.begin(), pbr.baseColorFactor.end(), [](double x) { return x < 0.0 || x > 1.0; })) {
+            std::any_of(pbr.baseColorFactor.begin(), pbr.baseColorFactor.end(),
+                        [](double x) { return x < 0.0 || x > 1.0; })) {
             fail(label + ": baseColorFactor must be 4 numbers in [0, 1]");
         }
         m.base_color_factor = glm::vec4(glm::make_vec4(pbr.baseColorFactor.data()));
@@ -279,7 +296,8 @@ void Loader::load_materials() {
         m.roughness = unit(pbr.roughnessFactor, "roughnessFactor");
         m.metallic = unit(pbr.metallicFactor, "metallicFactor");
         m.double_sided = src.doubleSided;
-        if (src.alphaMode != "OPAQUE") warn("alphaMode BLEND and MASK are not supported; such materials are drawn opaque");
+        if (src.alphaMode != "OPAQUE")
+            warn("alphaMode BLEND and MASK are not supported; such materials are drawn opaque");
         m.base_color = texture_ref(pbr.baseColorTexture, label);
         const json* extras = member(doc_.at("materials").at(i), "extras");
         if (const json* wet = extras ? member(*extras, "wet_cloth") : nullptr; wet) read_wet_params(*wet, m, label);

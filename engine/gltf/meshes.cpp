@@ -30,7 +30,8 @@ const std::vector<glm::mat4>& Loader::joint_matrices(int skin_index) {
     std::vector<glm::mat4> out(skin.joints.size());
     for (size_t j = 0; j < skin.joints.size(); ++j) {
         const int node = skin.joints[j];
-        if (node < 0 || static_cast<size_t>(node) >= model_.nodes.size()) fail(name + " joint " + std::to_string(j) + " is not a node");
+        if (node < 0 || static_cast<size_t>(node) >= model_.nodes.size())
+            fail(name + " joint " + std::to_string(j) + " is not a node");
         out[j] = glm::mat4(world_[static_cast<size_t>(node)] * glm::dmat4(ibm[j]));
     }
     return joint_matrices_.emplace(skin_index, std::move(out)).first->second;
@@ -129,7 +130,8 @@ size_t Loader::read_attributes(const tinygltf::Primitive& prim, const std::strin
     const int uv_index = attribute(prim, "TEXCOORD_0");
     if (uv_index >= 0) {
         const AttributeRule rule{TINYGLTF_TYPE_VEC2,
-                                 {TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE, TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT},
+                                 {TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE,
+                                  TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT},
                                  {}};
         const Accessor a = accessor(uv_index, where + " TEXCOORD_0", rule, kMaxVertices);
         check_same_count(a, "TEXCOORD_0", n, where);
@@ -144,15 +146,18 @@ size_t Loader::read_attributes(const tinygltf::Primitive& prim, const std::strin
 void Loader::read_skin_influences(const tinygltf::Primitive& prim, int skin_index, size_t n, const std::string& where,
                                   SkinInfluences& skin) {
     const int j = attribute(prim, "JOINTS_0"), w = attribute(prim, "WEIGHTS_0");
-    if (j < 0 || w < 0) fail(where + " is skinned by skin " + std::to_string(skin_index) + " but has no JOINTS_0/WEIGHTS_0");
-    const Accessor ja = accessor(j, where + " JOINTS_0",
-                                 {TINYGLTF_TYPE_VEC4, {}, {TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE, TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT}},
-                                 kMaxVertices);
-    const Accessor wa = accessor(w, where + " WEIGHTS_0",
-                                 {TINYGLTF_TYPE_VEC4,
-                                  {TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE, TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT},
-                                  {}},
-                                 kMaxVertices);
+    if (j < 0 || w < 0)
+        fail(where + " is skinned by skin " + std::to_string(skin_index) + " but has no JOINTS_0/WEIGHTS_0");
+    const Accessor ja = accessor(
+        j, where + " JOINTS_0",
+        {TINYGLTF_TYPE_VEC4, {}, {TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE, TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT}},
+        kMaxVertices);
+    const Accessor wa = accessor(
+        w, where + " WEIGHTS_0",
+        {TINYGLTF_TYPE_VEC4,
+         {TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE, TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT},
+         {}},
+        kMaxVertices);
     check_same_count(ja, "JOINTS_0", n, where);
     check_same_count(wa, "WEIGHTS_0", n, where);
     skin.joints = read_uvec4(ja);
@@ -161,7 +166,8 @@ void Loader::read_skin_influences(const tinygltf::Primitive& prim, int skin_inde
 }
 
 void Loader::check_same_count(const Accessor& a, const char* what, size_t n, const std::string& where) const {
-    if (a.count != n) fail(where + " " + what + " has " + std::to_string(a.count) + " elements, POSITION has " + std::to_string(n));
+    if (a.count != n)
+        fail(where + " " + what + " has " + std::to_string(a.count) + " elements, POSITION has " + std::to_string(n));
 }
 
 // The index accessor's values, each below the vertex count n, or 0..n-1 without one.
@@ -180,8 +186,8 @@ std::vector<uint32_t> Loader::read_indices(const tinygltf::Primitive& prim, size
         for (size_t i = 0; i < a.count; ++i) {
             idx[i] = component_as_uint(a.data + i * a.stride, a.component);
             if (idx[i] >= n) {
-                fail(where + " index " + std::to_string(idx[i]) + " (at position " + std::to_string(i) + ") is not below the vertex count " +
-                     std::to_string(n));
+                fail(where + " index " + std::to_string(idx[i]) + " (at position " + std::to_string(i) +
+                     ") is not below the vertex count " + std::to_string(n));
             }
         }
     } else {
@@ -252,8 +258,8 @@ int Loader::primitive_material(const tinygltf::Primitive& prim, const std::strin
 
 // Linear blend skinning in the rest pose: each vertex by its weight-normalized blend of joint
 // matrices, normals by the blend's inverse transpose (glTF 2.0, skins).
-void Loader::pose(Mesh& mesh, int skin_index, const std::vector<glm::uvec4>& joints, const std::vector<glm::vec4>& weights,
-                  const std::string& where) {
+void Loader::pose(Mesh& mesh, int skin_index, const std::vector<glm::uvec4>& joints,
+                  const std::vector<glm::vec4>& weights, const std::string& where) {
     const std::vector<glm::mat4>& jm = joint_matrices(skin_index);
     const size_t n = mesh.positions.size();
     mesh.posed_positions.resize(n);
@@ -266,7 +272,8 @@ void Loader::pose(Mesh& mesh, int skin_index, const std::vector<glm::uvec4>& joi
             for (int k = 0; k < 4; ++k) {
                 if (w[k] == 0.0f) continue;
                 if (joints[v][k] >= jm.size()) {
-                    fail(where + " JOINTS_0 value " + std::to_string(joints[v][k]) + " is not below the joint count " + std::to_string(jm.size()));
+                    fail(where + " JOINTS_0 value " + std::to_string(joints[v][k]) + " is not below the joint count " +
+                         std::to_string(jm.size()));
                 }
                 m += (w[k] / sum) * jm[joints[v][k]];
             }
@@ -278,7 +285,8 @@ void Loader::pose(Mesh& mesh, int skin_index, const std::vector<glm::uvec4>& joi
     }
     if (mesh.normals_computed) {
         for (size_t t = 0; t + 2 < n; t += 3) {
-            const glm::vec3 fn = face_normal(mesh.posed_positions[t], mesh.posed_positions[t + 1], mesh.posed_positions[t + 2]);
+            const glm::vec3 fn =
+                face_normal(mesh.posed_positions[t], mesh.posed_positions[t + 1], mesh.posed_positions[t + 2]);
             mesh.posed_normals[t] = mesh.posed_normals[t + 1] = mesh.posed_normals[t + 2] = fn;
         }
     } else {

@@ -39,7 +39,8 @@ void Loader::read_scene_file() {
 
     const bool glb_magic = file_.size() >= 4 && le32(file_.data()) == kGlbMagic;
     std::string ext = fs::path(path_).extension().string();
-    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    std::transform(ext.begin(), ext.end(), ext.begin(),
+                   [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
     if (!glb_magic && ext == ".glb") fail("not a binary glTF file (the first 4 bytes are not 'glTF')");
     binary_ = glb_magic;
     if (binary_) {
@@ -119,16 +120,20 @@ bool Loader::as_count(const json* v, uint64_t* out) {
 // bounded too: this walk and tinygltf's parse of extras recurse.
 void Loader::check_integers(const json& v, const std::string& where, int depth) const {
     constexpr int kMaxJsonDepth = 64;
-    if (depth > kMaxJsonDepth) fail("the JSON nests deeper than " + std::to_string(kMaxJsonDepth) + " levels at " + where.substr(0, 200));
+    if (depth > kMaxJsonDepth)
+        fail("the JSON nests deeper than " + std::to_string(kMaxJsonDepth) + " levels at " + where.substr(0, 200));
     if (v.is_number_unsigned()) {
-        if (v.get<uint64_t>() > uint64_t(std::numeric_limits<int>::max())) fail("integer " + v.dump() + " at " + where + " is out of range");
+        if (v.get<uint64_t>() > uint64_t(std::numeric_limits<int>::max()))
+            fail("integer " + v.dump() + " at " + where + " is out of range");
     } else if (v.is_number_integer()) {
         const int64_t i = v.get<int64_t>();
-        if (i < std::numeric_limits<int>::min() || i > std::numeric_limits<int>::max()) fail("integer " + v.dump() + " at " + where + " is out of range");
+        if (i < std::numeric_limits<int>::min() || i > std::numeric_limits<int>::max())
+            fail("integer " + v.dump() + " at " + where + " is out of range");
     } else if (v.is_array()) {
         for (size_t i = 0; i < v.size(); ++i) check_integers(v[i], where + "/" + std::to_string(i), depth + 1);
     } else if (v.is_object()) {
-        for (auto it = v.begin(); it != v.end(); ++it) check_integers(it.value(), where + "/" + quoted(it.key()), depth + 1);
+        for (auto it = v.begin(); it != v.end(); ++it)
+            check_integers(it.value(), where + "/" + quoted(it.key()), depth + 1);
     }
 }
 
@@ -148,7 +153,8 @@ void Loader::check_index_list(const json& object, const char* key, const std::st
     if (!v || !v->is_array()) return;
     for (size_t k = 0; k < v->size(); ++k) {
         const json& e = (*v)[k];
-        if (!e.is_number_integer()) fail(where + " " + key + "[" + std::to_string(k) + "] " + e.dump().substr(0, 60) + " is not an integer");
+        if (!e.is_number_integer())
+            fail(where + " " + key + "[" + std::to_string(k) + "] " + e.dump().substr(0, 60) + " is not an integer");
     }
 }
 
@@ -169,13 +175,15 @@ void Loader::check_index_fields(const json& doc) const {
             const json& prim = (*primitives)[p];
             const std::string where = w + " primitive " + std::to_string(p);
             if (const json* mode = member(prim, "mode");
-                mode && !(mode->is_number_integer() && mode->get<int64_t>() >= 0 && mode->get<int64_t>() <= TINYGLTF_MODE_TRIANGLE_FAN)) {
+                mode && !(mode->is_number_integer() && mode->get<int64_t>() >= 0 &&
+                          mode->get<int64_t>() <= TINYGLTF_MODE_TRIANGLE_FAN)) {
                 fail(where + " has unknown mode " + mode->dump().substr(0, 60));
             }
             check_index(prim, "indices", where);
             check_index(prim, "material", where);
             if (const json* attributes = member(prim, "attributes"); attributes && attributes->is_object()) {
-                for (auto it = attributes->begin(); it != attributes->end(); ++it) check_index(*attributes, it.key().c_str(), where + " attribute");
+                for (auto it = attributes->begin(); it != attributes->end(); ++it)
+                    check_index(*attributes, it.key().c_str(), where + " attribute");
             }
         }
     });
@@ -302,7 +310,8 @@ void Loader::check_buffer_views(const std::vector<uint64_t>& buffer_bytes) const
             fail(name + " byteOffset is not a non-negative integer");
         }
         if (!as_count(member(view, "byteLength"), &length)) fail(name + " byteLength is not a non-negative integer");
-        if (buffer >= buffer_bytes.size()) fail(name + " refers to buffer " + std::to_string(buffer) + ", which does not exist");
+        if (buffer >= buffer_bytes.size())
+            fail(name + " refers to buffer " + std::to_string(buffer) + ", which does not exist");
         const uint64_t have = buffer_bytes[buffer];
         if (offset > have || length > have - offset) {
             fail(name + " (byteOffset " + std::to_string(offset) + ", byteLength " + std::to_string(length) +
@@ -349,8 +358,10 @@ void Loader::check_images(std::set<std::string>& opened) {
         if (!uri || !uri->is_string()) continue;
         fs::path resolved;
         const std::string problem = guard_->check_uri(uri->get<std::string>(), &resolved);
-        if (!problem.empty()) fail("image " + std::to_string(i) + " uri " + quoted(uri->get<std::string>()) + " " + problem);
-        check_data_uri(uri->get<std::string>(), "image " + std::to_string(i) + " uri " + quoted(uri->get<std::string>()));
+        if (!problem.empty())
+            fail("image " + std::to_string(i) + " uri " + quoted(uri->get<std::string>()) + " " + problem);
+        check_data_uri(uri->get<std::string>(),
+                       "image " + std::to_string(i) + " uri " + quoted(uri->get<std::string>()));
         if (resolved.empty()) continue;
         image_paths_[i] = resolved;
         if (images_.wanted[i]) {
@@ -366,7 +377,10 @@ void Loader::check_images(std::set<std::string>& opened) {
 // A data: URI passes the guard, but tinygltf decodes only base64 ones with certain MIME
 // types and takes any other for a file name ("File not found : data:,hello").
 void Loader::check_data_uri(const std::string& uri, const std::string& name) const {
-    if (uri.size() < 5 || !std::equal(uri.begin(), uri.begin() + 5, "data:", [](char a, char b) { return std::tolower(static_cast<unsigned char>(a)) == b; })) return;
+    if (uri.size() < 5 || !std::equal(uri.begin(), uri.begin() + 5, "data:", [](char a, char b) {
+            return std::tolower(static_cast<unsigned char>(a)) == b;
+        }))
+        return;
     if (!tinygltf::IsDataURI(uri)) {
         fail(name + " is a data: URI that tinygltf cannot decode (only base64 ones of type application/octet-stream, "
                     "application/gltf-buffer, image/png or image/jpeg)");

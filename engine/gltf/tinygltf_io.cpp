@@ -54,8 +54,8 @@ bool fs_write(std::string* err, const std::string&, const std::vector<unsigned c
 bool keep_image_bytes(tinygltf::Image*, const int index, std::string*, std::string*, int, int,
                       const unsigned char* data, int size, void* user) {
     auto* images = static_cast<ImageBytes*>(user);
-    if (index >= 0 && static_cast<size_t>(index) < images->wanted.size() && images->wanted[static_cast<size_t>(index)] &&
-        data && size > 0) {
+    if (index >= 0 && static_cast<size_t>(index) < images->wanted.size() &&
+        images->wanted[static_cast<size_t>(index)] && data && size > 0) {
         images->bytes[static_cast<size_t>(index)].assign(data, data + size);
     }
     return true;  // decoded later, and only if wanted

@@ -17,12 +17,18 @@ std::vector<int> Loader::scene_roots() {
         return roots;
     }
     scene_index_ = model_.defaultScene >= 0 ? model_.defaultScene : 0;
-    if (static_cast<size_t>(scene_index_) >= model_.scenes.size()) fail("scene " + std::to_string(scene_index_) + " does not exist");
+    if (static_cast<size_t>(scene_index_) >= model_.scenes.size())
+        fail("scene " + std::to_string(scene_index_) + " does not exist");
     std::set<int> unique;
     for (int r : model_.scenes[static_cast<size_t>(scene_index_)].nodes) {
-        if (r < 0 || static_cast<size_t>(r) >= model_.nodes.size()) fail("scene " + std::to_string(scene_index_) + " lists node " + std::to_string(r) + ", which does not exist");
-        if (parent_[static_cast<size_t>(r)] >= 0) fail("scene " + std::to_string(scene_index_) + " lists node " + std::to_string(r) + ", which is not a root");
-        if (!unique.insert(r).second) fail("scene " + std::to_string(scene_index_) + " lists node " + std::to_string(r) + " twice");
+        if (r < 0 || static_cast<size_t>(r) >= model_.nodes.size())
+            fail("scene " + std::to_string(scene_index_) + " lists node " + std::to_string(r) +
+                 ", which does not exist");
+        if (parent_[static_cast<size_t>(r)] >= 0)
+            fail("scene " + std::to_string(scene_index_) + " lists node " + std::to_string(r) +
+                 ", which is not a root");
+        if (!unique.insert(r).second)
+            fail("scene " + std::to_string(scene_index_) + " lists node " + std::to_string(r) + " twice");
         roots.push_back(r);
     }
     return roots;
@@ -108,7 +114,8 @@ void Loader::read_camera(int index, const glm::mat4& world) {
     const tinygltf::PerspectiveCamera& p = c.perspective;
     if (!(std::isfinite(p.yfov) && p.yfov > 0.0 && p.yfov < 3.14159)) fail(name + " yfov must be in (0, pi)");
     if (!(std::isfinite(p.znear) && p.znear > 0.0)) fail(name + " znear must be > 0");
-    if (!(std::isfinite(p.zfar) && (p.zfar == 0.0 || p.zfar > p.znear))) fail(name + " zfar must be 0 (infinite) or above znear");
+    if (!(std::isfinite(p.zfar) && (p.zfar == 0.0 || p.zfar > p.znear)))
+        fail(name + " zfar must be 0 (infinite) or above znear");
     if (!(std::isfinite(p.aspectRatio) && p.aspectRatio >= 0.0)) fail(name + " aspectRatio must be >= 0");
     scene_.camera.present = true;
     scene_.camera.world = world;
@@ -122,9 +129,11 @@ void Loader::read_camera(int index, const glm::mat4& world) {
 // intensity.
 void Loader::read_light(int node_index, const tinygltf::Value& ext, const glm::mat4& world) {
     const std::string name = "node " + std::to_string(node_index);
-    if (!ext.IsObject() || !ext.Has("light") || !ext.Get("light").IsInt()) fail(name + ": KHR_lights_punctual.light is not an index");
+    if (!ext.IsObject() || !ext.Has("light") || !ext.Get("light").IsInt())
+        fail(name + ": KHR_lights_punctual.light is not an index");
     const int index = ext.Get("light").GetNumberAsInt();
-    if (index < 0 || static_cast<size_t>(index) >= model_.lights.size()) fail(name + " refers to light " + std::to_string(index) + ", which does not exist");
+    if (index < 0 || static_cast<size_t>(index) >= model_.lights.size())
+        fail(name + " refers to light " + std::to_string(index) + ", which does not exist");
     const tinygltf::Light& light = model_.lights[static_cast<size_t>(index)];
     if (light.type != "directional") {
         warn("point and spot lights are not drawn; only directional lights are");
@@ -132,12 +141,14 @@ void Loader::read_light(int node_index, const tinygltf::Value& ext, const glm::m
     }
     glm::dvec3 color(1.0);
     if (!light.color.empty()) {
-        if (light.color.size() != 3 || !finite_all(light.color) || std::any_of(light.color.begin(), light.color.end(), [](double x) { return x < 0.0; })) {
+        if (light.color.size() != 3 || !finite_all(light.color) ||
+            std::any_of(light.color.begin(), light.color.end(), [](double x) { return x < 0.0; })) {
             fail("light " + std::to_string(index) + " color must be 3 numbers >= 0");
         }
         color = glm::dvec3(light.color[0], light.color[1], light.color[2]);
     }
-    if (!(std::isfinite(light.intensity) && light.intensity >= 0.0)) fail("light " + std::to_string(index) + " intensity must be a finite number >= 0");
+    if (!(std::isfinite(light.intensity) && light.intensity >= 0.0))
+        fail("light " + std::to_string(index) + " intensity must be a finite number >= 0");
     const glm::vec3 travel = glm::mat3(world) * glm::vec3(0.0f, 0.0f, -1.0f);
     const float len = glm::length(travel);
     if (!(len > 0.0f) || !std::isfinite(len)) fail(name + ": the light direction is degenerate");
@@ -181,12 +192,15 @@ void Loader::read_scene_extras() {
 // The once-per-file warnings, and the refusal of a scene that draws nothing.
 void Loader::finish() {
     if (skipped_primitives_ > 0) {
-        warn("skipped " + std::to_string(skipped_primitives_) + " primitive(s) of mode POINTS or LINES (or with no triangle); only triangles are drawn");
+        warn("skipped " + std::to_string(skipped_primitives_) +
+             " primitive(s) of mode POINTS or LINES (or with no triangle); only triangles are drawn");
     }
-    if (!scene_.camera.present && saw_orthographic_) warn("orthographic cameras are not supported; the view frames the scene instead");
+    if (!scene_.camera.present && saw_orthographic_)
+        warn("orthographic cameras are not supported; the view frames the scene instead");
     if (scene_.instances.empty()) {
         fail("nothing to draw: no triangle primitive is reachable from the scene's nodes" +
-             (skipped_primitives_ ? " (" + std::to_string(skipped_primitives_) + " point/line primitive(s) skipped)" : std::string()));
+             (skipped_primitives_ ? " (" + std::to_string(skipped_primitives_) + " point/line primitive(s) skipped)"
+                                  : std::string()));
     }
 }
 

@@ -10,24 +10,24 @@ namespace wc {
 
 // Deterministic work counters of one frame (identical for any thread count).
 struct FrameCounters {
-    uint64_t triangles_in = 0;        // source triangles submitted
-    uint64_t triangles_nonfinite = 0; // dropped: NaN/Inf position after the vertex stage
-    uint64_t triangles_culled = 0;    // outside the frustum, back-facing, zero area or between pixel centres
-    uint64_t triangles_clipped = 0;   // source triangles that needed homogeneous clipping
+    uint64_t triangles_in = 0;            // source triangles submitted
+    uint64_t triangles_nonfinite = 0;     // dropped: NaN/Inf position after the vertex stage
+    uint64_t triangles_culled = 0;        // outside the frustum, back-facing, zero area or between pixel centres
+    uint64_t triangles_clipped = 0;       // source triangles that needed homogeneous clipping
     uint64_t triangles_out_of_range = 0;  // refused: clip coordinates beyond kMaxClipRatio times w
-    uint64_t triangles_setup = 0;     // triangles rasterized (after clipping, so may exceed triangles_in)
-    uint64_t bin_entries = 0;         // (triangle, tile) pairs
-    uint64_t tiles_touched = 0;       // tiles with at least one binned triangle
-    uint64_t blocks_touched = 0;      // 8x8 blocks whose coverage was evaluated
-    uint64_t covered_pixels = 0;      // fragments inside a triangle (before the depth test)
-    uint64_t shaded_pixels = 0;       // visible pixels, each shaded exactly once
-    uint64_t helper_pixels = 0;       // 2x2 quad lanes interpolated for derivatives only
-    uint64_t wet_material_pixels = 0; // shaded pixels of wet materials
-    uint64_t wet_pixels = 0;          // of those, pixels with M > 0
-    uint64_t probe_pixels = 0;        // shaded pixels that sampled a probe (probe mode)
-    uint64_t noise_evaluations = 0;   // 3D Perlin evaluations: (O + 2) per wet-material pixel
-    uint64_t texel_fetches = 0;       // texels read: 4 per bilinear sample, 8 per trilinear
-    uint64_t framebuffer_bytes = 0;   // bytes written to the linear float RGB framebuffer
+    uint64_t triangles_setup = 0;         // triangles rasterized (after clipping, so may exceed triangles_in)
+    uint64_t bin_entries = 0;             // (triangle, tile) pairs
+    uint64_t tiles_touched = 0;           // tiles with at least one binned triangle
+    uint64_t blocks_touched = 0;          // 8x8 blocks whose coverage was evaluated
+    uint64_t covered_pixels = 0;          // fragments inside a triangle (before the depth test)
+    uint64_t shaded_pixels = 0;           // visible pixels, each shaded exactly once
+    uint64_t helper_pixels = 0;           // 2x2 quad lanes interpolated for derivatives only
+    uint64_t wet_material_pixels = 0;     // shaded pixels of wet materials
+    uint64_t wet_pixels = 0;              // of those, pixels with M > 0
+    uint64_t probe_pixels = 0;            // shaded pixels that sampled a probe (probe mode)
+    uint64_t noise_evaluations = 0;       // 3D Perlin evaluations: (O + 2) per wet-material pixel
+    uint64_t texel_fetches = 0;           // texels read: 4 per bilinear sample, 8 per trilinear
+    uint64_t framebuffer_bytes = 0;       // bytes written to the linear float RGB framebuffer
 
     bool operator==(const FrameCounters&) const = default;
     // Sums another part's counters into these (chunks of the front end, threads of the tile

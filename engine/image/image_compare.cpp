@@ -34,8 +34,7 @@ std::vector<float> unit_values(const std::vector<unsigned char>& bytes) {
 
 std::vector<double> luma(int width, int height, const std::vector<unsigned char>& rgb) {
     std::vector<double> y(size_t(width) * height);
-    for (size_t p = 0; p < y.size(); ++p)
-        y[p] = 0.299 * rgb[3 * p] + 0.587 * rgb[3 * p + 1] + 0.114 * rgb[3 * p + 2];
+    for (size_t p = 0; p < y.size(); ++p) y[p] = 0.299 * rgb[3 * p] + 0.587 * rgb[3 * p + 1] + 0.114 * rgb[3 * p + 2];
     return y;
 }
 
@@ -195,7 +194,8 @@ ImageMetrics compare_images(const CompareImage& a, const CompareImage& b) {
     m.height = a.height;
     {
         const std::vector<float> ua = unit_values(a.srgb8), ub = unit_values(b.srgb8);
-        const OIIO::ImageBuf ba = make_buffer(a.width, a.height, ua.data()), bb = make_buffer(b.width, b.height, ub.data());
+        const OIIO::ImageBuf ba = make_buffer(a.width, a.height, ua.data()),
+                             bb = make_buffer(b.width, b.height, ub.data());
         const OIIO::ImageBufAlgo::CompareResults r = OIIO::ImageBufAlgo::compare(ba, bb, 1.0f, 1.0f);
         if (r.error) fail(b.name + ": cannot compare with " + a.name + " (" + OIIO::geterror() + ")");
         m.rms = r.rms_error;
@@ -217,8 +217,8 @@ ImageMetrics compare_images(const CompareImage& a, const CompareImage& b) {
 }
 
 std::string format_metrics(const ImageMetrics& m) {
-    std::string s = "rms=" + number(m.rms) + " psnr=" + number(m.psnr) + " max=" + number(m.max) +
-                    " ssim=" + number(m.ssim);
+    std::string s =
+        "rms=" + number(m.rms) + " psnr=" + number(m.psnr) + " max=" + number(m.max) + " ssim=" + number(m.ssim);
     if (m.has_linear) s += " linear_rms=" + number(m.linear_rms) + " linear_max=" + number(m.linear_max);
     return s;
 }

@@ -110,8 +110,7 @@ ImageRGB read_image_rgb(const std::string& path) {
         fail(path + ": cannot read image (" + in->geterror() + ")");
     image.rgb.resize(size_t(spec.width) * spec.height * 3);
     for (size_t p = 0; p < size_t(spec.width) * spec.height; ++p)
-        for (int c = 0; c < 3; ++c)
-            image.rgb[3 * p + c] = all[p * spec.nchannels + std::min(c, spec.nchannels - 1)];
+        for (int c = 0; c < 3; ++c) image.rgb[3 * p + c] = all[p * spec.nchannels + std::min(c, spec.nchannels - 1)];
     return image;
 }
 

@@ -59,18 +59,18 @@ void mask_M_filtered_batch_reference(const WetParams& params, const WetFrame& wf
     for (size_t k = 0; k < n; ++k) {
         const glm::vec3 p(px[k], py[k], pz[k]);
         const float w = mask_threshold(wf.time, moving_term(params, wf, p), static_term(params, p));
-        out[k] = mask_M_filtered(params, glm::vec2(u[k], v[k]), glm::vec2(dudx[k], dvdx[k]),
-                                 glm::vec2(dudy[k], dvdy[k]), w);
+        out[k] =
+            mask_M_filtered(params, glm::vec2(u[k], v[k]), glm::vec2(dudx[k], dvdx[k]), glm::vec2(dudy[k], dvdy[k]), w);
     }
 }
 
-constexpr ShadeKernels kSimdKernels{mask_D_batch_simd,         moving_term_batch_simd, mask_threshold_batch_simd,
-                                    mask_M_batch_simd,         mask_M_filtered_batch_simd, shade_wet_batch_simd,
-                                    shade_dry_batch_simd,      probe_lighting_batch_simd};
-constexpr ShadeKernels kReferenceKernels{mask_D_batch_reference,         moving_term_batch_reference,
-                                         mask_threshold_batch_reference, mask_M_batch_reference,
+constexpr ShadeKernels kSimdKernels{mask_D_batch_simd,    moving_term_batch_simd,     mask_threshold_batch_simd,
+                                    mask_M_batch_simd,    mask_M_filtered_batch_simd, shade_wet_batch_simd,
+                                    shade_dry_batch_simd, probe_lighting_batch_simd};
+constexpr ShadeKernels kReferenceKernels{mask_D_batch_reference,          moving_term_batch_reference,
+                                         mask_threshold_batch_reference,  mask_M_batch_reference,
                                          mask_M_filtered_batch_reference, shade_wet_batch_reference,
-                                         shade_dry_batch_reference,      probe_lighting_batch_reference};
+                                         shade_dry_batch_reference,       probe_lighting_batch_reference};
 
 }  // namespace
 
@@ -237,8 +237,8 @@ uint32_t Renderer::Impl::mask_per_quad(TileScratch& s, const WetParams& params, 
     }
     timer.skip();
     if (filter)
-        shade->mask_M_filtered(params, wf, ex.qu, ex.qv, ex.qdudx, ex.qdvdx, ex.qdudy, ex.qdvdy, ex.qpx, ex.qpy,
-                               ex.qpz, ex.qM, quads);
+        shade->mask_M_filtered(params, wf, ex.qu, ex.qv, ex.qdudx, ex.qdvdx, ex.qdudy, ex.qdvdy, ex.qpx, ex.qpy, ex.qpz,
+                               ex.qM, quads);
     else
         shade->mask_M(params, wf, ex.qu, ex.qv, ex.qpx, ex.qpy, ex.qpz, ex.qM, quads);
     for (uint32_t k = 0; k < n; ++k) ex.M[k] = ex.qM[ex.quad_of[k]];

@@ -62,9 +62,8 @@ void Renderer::Impl::vertex_stage() {
         out.derivatives = material.base_color.texture >= 0 || (settings.quality.mask_filter && material.wet);
         out.needs_uv = material.base_color.texture >= 0 || material.wet;
         out.needs_position = material.wet;
-        tbb::parallel_for(tbb::blocked_range<size_t>(0, n, 4096), [&](const tbb::blocked_range<size_t>& r) {
-            transform_vertices(i, r.begin(), r.end());
-        });
+        tbb::parallel_for(tbb::blocked_range<size_t>(0, n, 4096),
+                          [&](const tbb::blocked_range<size_t>& r) { transform_vertices(i, r.begin(), r.end()); });
     });
 }
 

@@ -108,7 +108,8 @@ void Renderer::Impl::use_threads(int requested) {
     // renderer's life: changing the limit every frame would churn TBB's worker pool.
     allow_threads.reset();
     if (threads > tbb::info::default_concurrency())
-        allow_threads = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, size_t(threads));
+        allow_threads =
+            std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, size_t(threads));
     arena = std::make_unique<tbb::task_arena>(threads);
     arena_threads = threads;
 }

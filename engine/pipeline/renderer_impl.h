@@ -60,7 +60,9 @@ struct BinnedTriangle {
 // Bins hold pointers to the setup, which the raster kernel takes; the gather gets the whole
 // record back from them (the first member of a standard-layout struct shares its address).
 static_assert(std::is_standard_layout_v<BinnedTriangle> && offsetof(BinnedTriangle, setup) == 0);
-inline const BinnedTriangle& binned(const SetupTriangle* setup) { return *reinterpret_cast<const BinnedTriangle*>(setup); }
+inline const BinnedTriangle& binned(const SetupTriangle* setup) {
+    return *reinterpret_cast<const BinnedTriangle*>(setup);
+}
 
 struct Chunk {
     uint32_t first_triangle = 0, triangle_count = 0;
@@ -76,13 +78,13 @@ struct TileScratch {
     // The tile's shaded colours (block-major, as ids): batches land here, and one pass per tile
     // writes them and the background into the framebuffer's rows.
     alignas(64) float color_r[kTilePixels], color_g[kTilePixels], color_b[kTilePixels];
-    std::vector<uint8_t> seen;              // per bin entry: owns at least one visible pixel
+    std::vector<uint8_t> seen;  // per bin entry: owns at least one visible pixel
     std::unique_ptr<GatherBatch> batch = std::make_unique<GatherBatch>();
     int batch_material = -1;
     // Shading inputs and outputs beside the gathered attributes.
     struct Shade {
-        alignas(64) float br[GatherBatch::kCapacity + GatherBatch::kPad], bg[GatherBatch::kCapacity + GatherBatch::kPad],
-            bb[GatherBatch::kCapacity + GatherBatch::kPad];
+        alignas(64) float br[GatherBatch::kCapacity + GatherBatch::kPad],
+            bg[GatherBatch::kCapacity + GatherBatch::kPad], bb[GatherBatch::kCapacity + GatherBatch::kPad];
         alignas(64) float r[GatherBatch::kCapacity + GatherBatch::kPad], g[GatherBatch::kCapacity + GatherBatch::kPad],
             b[GatherBatch::kCapacity + GatherBatch::kPad], mask[GatherBatch::kCapacity + GatherBatch::kPad];
         // br, bg, bb hold material filled_material's constant base colour up to filled_count
@@ -127,11 +129,11 @@ struct ShadeKernels {
                         float* out, size_t n);
     void (*mask_threshold)(const WetParams&, const WetFrame&, const float* px, const float* py, const float* pz,
                            float* out, size_t n);
-    void (*mask_M)(const WetParams&, const WetFrame&, const float* u, const float* v, const float* px,
-                   const float* py, const float* pz, float* out, size_t n);
+    void (*mask_M)(const WetParams&, const WetFrame&, const float* u, const float* v, const float* px, const float* py,
+                   const float* pz, float* out, size_t n);
     void (*mask_M_filtered)(const WetParams&, const WetFrame&, const float* u, const float* v, const float* dudx,
-                            const float* dvdx, const float* dudy, const float* dvdy, const float* px,
-                            const float* py, const float* pz, float* out, size_t n);
+                            const float* dvdx, const float* dudy, const float* dvdy, const float* px, const float* py,
+                            const float* pz, float* out, size_t n);
     void (*shade_wet)(const WetParams&, const WetFrame&, const AnalyticLighting&, const ShadeInputs&,
                       const ShadeOutputs&);
     void (*shade_dry)(const DryParams&, const AnalyticLighting&, const ShadeInputs&, const ShadeOutputs&);
@@ -177,8 +179,8 @@ struct Renderer::Impl {
     // The tile stage's kernels of one kernel path, chosen once per frame. The gather is a
     // member instantiated per kernel, so the per-triangle call inside it is direct.
     struct TileKernels {
-        void (*raster_triangles)(const SetupTriangle* const* tris, uint32_t count, const TileRegion& tile,
-                                 float* depth, uint32_t* ids, RasterCounts& counts);
+        void (*raster_triangles)(const SetupTriangle* const* tris, uint32_t count, const TileRegion& tile, float* depth,
+                                 uint32_t* ids, RasterCounts& counts);
         void (Impl::*gather_visible)(TileScratch& s, const TileRegion& region, const SetupTriangle* const* bin,
                                      uint32_t count, GatherCounts& gc, Frame& frame);
         void (*resolve_tile)(const TileRegion& tile, const uint32_t* ids, const float* r, const float* g,
@@ -209,8 +211,8 @@ struct Renderer::Impl {
     std::vector<WetFrame> wet_frames;  // per material
     int tiles_x = 0, tiles_y = 0;
     float guard_x = 1.0f, guard_y = 1.0f;
-    const ShadeKernels* shade = nullptr;     // settings.kernels' shading kernels
-    const TileKernels* tile = nullptr;       // and its tile kernels
+    const ShadeKernels* shade = nullptr;  // settings.kernels' shading kernels
+    const TileKernels* tile = nullptr;    // and its tile kernels
 
     explicit Impl(const Scene& s);
 
@@ -248,10 +250,8 @@ struct Renderer::Impl {
     MaskPath mask_path() const;
     void mask_static_per_vertex(TileScratch& s, const WetParams& params, const WetFrame& wf, bool filter,
                                 SplitTimer& timer);
-    uint32_t mask_per_quad(TileScratch& s, const WetParams& params, const WetFrame& wf, bool filter,
-                           SplitTimer& timer);
-    void mask_profiled(TileScratch& s, const WetParams& params, const WetFrame& wf, bool filter,
-                       SplitTimer& timer);
+    uint32_t mask_per_quad(TileScratch& s, const WetParams& params, const WetFrame& wf, bool filter, SplitTimer& timer);
+    void mask_profiled(TileScratch& s, const WetParams& params, const WetFrame& wf, bool filter, SplitTimer& timer);
     void probe_light(TileScratch& s, const Material& mat);
     double write_batch(TileScratch& s, const Material& mat);
 

@@ -16,8 +16,8 @@ using pipeline_detail::ms_since;
 namespace {
 
 // The reference raster over a tile's bin list, with the signature of raster_triangles_simd.
-void raster_triangles_reference(const SetupTriangle* const* tris, uint32_t count, const TileRegion& tile,
-                                float* depth, uint32_t* ids, RasterCounts& counts) {
+void raster_triangles_reference(const SetupTriangle* const* tris, uint32_t count, const TileRegion& tile, float* depth,
+                                uint32_t* ids, RasterCounts& counts) {
     for (uint32_t k = 0; k < count; ++k) raster_triangle_reference(*tris[k], k, tile, depth, ids, counts);
 }
 
@@ -118,8 +118,7 @@ void Renderer::Impl::gather_visible(TileScratch& s, const TileRegion& region, co
 // one pass over the tile's rows.
 void Renderer::Impl::resolve_tile(TileScratch& s, const TileRegion& region, Frame& frame) {
     const auto start = Clock::now();
-    const float background[3] = {lighting.ambient_radiance.r, lighting.ambient_radiance.g,
-                                 lighting.ambient_radiance.b};
+    const float background[3] = {lighting.ambient_radiance.r, lighting.ambient_radiance.g, lighting.ambient_radiance.b};
     tile->resolve_tile(region, s.ids, s.color_r, s.color_g, s.color_b, background, frame.rgb.data(), settings.width);
     s.counters.framebuffer_bytes += uint64_t(region.width) * region.height * 3 * sizeof(float);
     const double resolve_ms = ms_since(start);

@@ -250,7 +250,8 @@ ProbePlan plan_probes(const Scene& scene, const glm::mat4& view_proj) {
         remap[k] = int(plan.probes.size());
         plan.probes.push_back(all[k]);
     }
-    for (size_t i = 0; i < assigned.size(); ++i) plan.instance_probe[i] = assigned[i] >= 0 ? remap[size_t(assigned[i])] : -1;
+    for (size_t i = 0; i < assigned.size(); ++i)
+        plan.instance_probe[i] = assigned[i] >= 0 ? remap[size_t(assigned[i])] : -1;
     return plan;
 }
 
@@ -305,7 +306,7 @@ struct ProbeBaker::Impl {
     // Rays from the probe see single-sided triangles only from their front (the rasterizer culls
     // back faces unless doubleSided); shadow rays see every triangle. Only finite positions are
     // required: a hit whose shading is not finite is black (trace).
-    WorldGeometry<float> world;              // by instance = Embree geometry id
+    WorldGeometry<float> world;               // by instance = Embree geometry id
     std::vector<std::vector<float>> density;  // by instance, per Embree primitive: uv_per_metre
     EmbreeScene rtc;
     AnalyticLighting lighting;
@@ -366,9 +367,8 @@ AnalyticLighting ProbeBaker::Impl::lights_reaching(glm::vec3 x, glm::vec3 face, 
     return lit;
 }
 
-glm::vec3 ProbeBaker::Impl::shade(unsigned instance, unsigned prim, float bu, float bv, glm::vec3 origin,
-                                  glm::vec3 dir, float t, const std::vector<WetFrame>& frames,
-                                  float cone_angle) const {
+glm::vec3 ProbeBaker::Impl::shade(unsigned instance, unsigned prim, float bu, float bv, glm::vec3 origin, glm::vec3 dir,
+                                  float t, const std::vector<WetFrame>& frames, float cone_angle) const {
     const WorldInstance<float>& g = world[instance];
     const Mesh& mesh = *g.mesh;
     const Material& material = *g.material;
@@ -454,8 +454,8 @@ glm::vec3 ProbeBaker::Impl::trace(glm::vec3 origin, glm::vec3 dir, const std::ve
         rtcIntersect1(rtc.get(), &context, &rh);
     }
     if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID || rh.hit.geomID >= world.size()) return environment.radiance(dir);
-    const glm::vec3 c = shade(rh.hit.geomID, rh.hit.primID, rh.hit.u, rh.hit.v, origin, d, rh.ray.tfar,
-                              frames, cone_angle);
+    const glm::vec3 c =
+        shade(rh.hit.geomID, rh.hit.primID, rh.hit.u, rh.hit.v, origin, d, rh.ray.tfar, frames, cone_angle);
     return glm::vec3(std::isfinite(c.x) ? c.x : 0.0f, std::isfinite(c.y) ? c.y : 0.0f, std::isfinite(c.z) ? c.z : 0.0f);
 }
 
@@ -589,7 +589,8 @@ json read_json(const fs::path& file) {
 glm::vec3 vec3_field(const fs::path& file, const json& doc, const char* key) {
     const json& v = require_field(doc, file.string(), key);
     if (!v.is_array() || v.size() != 3) bad(file, std::string("\"") + key + "\" must be 3 numbers");
-    return {finite_float(v[0], file.string(), key), finite_float(v[1], file.string(), key), finite_float(v[2], file.string(), key)};
+    return {finite_float(v[0], file.string(), key), finite_float(v[1], file.string(), key),
+            finite_float(v[2], file.string(), key)};
 }
 
 std::vector<float> read_face(const fs::path& file, int size) {
@@ -610,8 +611,11 @@ std::vector<float> read_face(const fs::path& file, int size) {
         for (size_t c = 0; c < 3; ++c) {
             const float v = all[p * size_t(spec.nchannels) + c];
             if (!std::isfinite(v) || v < 0.0f)
-                bad(file, "texel (" + std::to_string(p % size_t(size)) + ", " + std::to_string(p / size_t(size)) + ") is " +
-                              (std::isnan(v) ? "NaN" : std::isfinite(v) ? "negative" : "infinite"));
+                bad(file, "texel (" + std::to_string(p % size_t(size)) + ", " + std::to_string(p / size_t(size)) +
+                              ") is " +
+                              (std::isnan(v)      ? "NaN"
+                               : std::isfinite(v) ? "negative"
+                                                  : "infinite"));
             rgb[p * 3 + c] = v;
         }
     }
@@ -622,7 +626,8 @@ BakedProbe load_one(const fs::path& dir) {
     const fs::path file = dir / "probe.json";
     const json doc = read_json(file);
     const json& format = require_field(doc, file.string(), "format");
-    if (!format.is_string() || format.get<std::string>() != "wetcloth-probe") bad(file, "\"format\" is not \"wetcloth-probe\"");
+    if (!format.is_string() || format.get<std::string>() != "wetcloth-probe")
+        bad(file, "\"format\" is not \"wetcloth-probe\"");
     int_field(doc, file.string(), "version", kFormatVersion, kFormatVersion);
     BakedProbe probe;
     const json& name = require_field(doc, file.string(), "name");
@@ -642,8 +647,8 @@ BakedProbe load_one(const fs::path& dir) {
     const int levels = int_field(doc, file.string(), "levels", 1, max_levels);
     std::error_code ec;
     if (fs::exists(dir / level_file(levels, 0), ec))
-        bad(file, "level count inconsistent: \"levels\" = " + std::to_string(levels) + " but " +
-                      level_file(levels, 0) + " exists");
+        bad(file, "level count inconsistent: \"levels\" = " + std::to_string(levels) + " but " + level_file(levels, 0) +
+                      " exists");
     const json& sh = require_field(doc, file.string(), "sh9");
     if (!sh.is_array() || sh.size() != 9) bad(file, "\"sh9\" must be 9 RGB triples");
     for (size_t k = 0; k < 9; ++k) {

@@ -23,7 +23,7 @@ public:
     static Environment procedural_sky();
     // Throws wc::Error("<path>: <problem>") for a missing, unreadable, empty or non-finite image.
     static Environment load_equirect(const std::string& path);
-    glm::vec3 radiance(glm::vec3 dir) const;  // dir need not be unit
+    glm::vec3 radiance(glm::vec3 dir) const;           // dir need not be unit
     const std::string& name() const { return name_; }  // "sky" or the file path
 
 private:
@@ -64,10 +64,10 @@ ProbePlan plan_probes(const Scene& scene, const glm::mat4& view_proj);
 std::vector<int> assign_probes(const Scene& scene, const glm::mat4& view_proj, const std::vector<ProbeBox>& boxes);
 
 struct BakeSettings {
-    int size = 128;       // texels per face edge of level 0 (4..2048, else wc::Error)
-    int samples = 64;     // GGX samples per texel for the prefiltered levels
-    double time = 0.3;    // wet animation time at which the wet material is evaluated
-    int threads = 0;      // 0: every core
+    int size = 128;     // texels per face edge of level 0 (4..2048, else wc::Error)
+    int samples = 64;   // GGX samples per texel for the prefiltered levels
+    double time = 0.3;  // wet animation time at which the wet material is evaluated
+    int threads = 0;    // 0: every core
 };
 
 // A baked (or loaded) probe: the prefiltered chain, the irradiance and what it cost.

@@ -35,12 +35,12 @@ struct DeviceVerdict {
     int simd_bits = 0;
     double host_ghz = 0.0;
     double budget_cycles_per_pixel = 0.0;
-    double cycles_per_pixel = 0.0;  // the frame on the device (model), all cores, per pixel
-    double device_frame_ms = 0.0;   // the frame's device time if it scaled to all its cores
-    double budget_frame_ms = 0.0;   // 1000 / fps
+    double cycles_per_pixel = 0.0;           // the frame on the device (model), all cores, per pixel
+    double device_frame_ms = 0.0;            // the frame's device time if it scaled to all its cores
+    double budget_frame_ms = 0.0;            // 1000 / fps
     double headroom_cycles_per_pixel = 0.0;  // budget - cost; negative: overrun
     bool fits = false;
-    std::string cut_first;          // the largest stage
+    std::string cut_first;  // the largest stage
     std::vector<StageBudget> stages;
 };
 

@@ -21,13 +21,14 @@ namespace {
 
 // Every field a device file may have; any other is refused (a typo must not pass as a default).
 void refuse_unknown_fields(const nlohmann::json& j, const std::string& file) {
-    static const char* const known[] = {"name",   "cores",  "clock_ghz",   "simd_bits", "width",
-                                        "height", "fps",    "core_factor", "source",    "notes"};
+    static const char* const known[] = {"name",   "cores", "clock_ghz",   "simd_bits", "width",
+                                        "height", "fps",   "core_factor", "source",    "notes"};
     for (auto it = j.begin(); it != j.end(); ++it)
         if (std::find_if(std::begin(known), std::end(known), [&](const char* k) { return it.key() == k; }) ==
             std::end(known))
-            field_fail(file, it.key(), "unknown field (known: name, cores, clock_ghz, simd_bits, width, height, fps, "
-                                       "core_factor, source, notes)");
+            field_fail(file, it.key(),
+                       "unknown field (known: name, cores, clock_ghz, simd_bits, width, height, fps, "
+                       "core_factor, source, notes)");
 }
 
 }  // namespace

@@ -15,8 +15,8 @@ struct DeviceProfile {
     int simd_bits = 0;          // widest float vector the device has (128: NEON)
     int width = 0, height = 0;  // 0 x 0: the size the profile was asked for
     double fps = 0.0;
-    double core_factor = 1.0;   // device cycles per host cycle of the same work
-    std::string source;         // where the figures come from; notes
+    double core_factor = 1.0;  // device cycles per host cycle of the same work
+    std::string source;        // where the figures come from; notes
 };
 
 // Parses a device profile's JSON text. Fields: name (string), cores (integer 1..1024),

@@ -26,12 +26,12 @@ bool parse_heatmap_field(const std::string& text, HeatmapField& field) {
 
 const char* heatmap_field_name(HeatmapField field) {
     switch (field) {
-    case HeatmapField::Time: return "time";
-    case HeatmapField::Covered: return "covered";
-    case HeatmapField::Shaded: return "shaded";
-    case HeatmapField::Helper: return "helper";
-    case HeatmapField::Triangles: return "triangles";
-    case HeatmapField::Wet: return "wet";
+        case HeatmapField::Time: return "time";
+        case HeatmapField::Covered: return "covered";
+        case HeatmapField::Shaded: return "shaded";
+        case HeatmapField::Helper: return "helper";
+        case HeatmapField::Triangles: return "triangles";
+        case HeatmapField::Wet: return "wet";
     }
     return "?";
 }
@@ -56,53 +56,53 @@ uint16_t glyph(char c) {
     auto g = [](int a, int b, int c2, int d, int e) { return uint16_t(a << 12 | b << 9 | c2 << 6 | d << 3 | e); };
     if (c >= 'a' && c <= 'z') c = char(c - 'a' + 'A');
     switch (c) {
-    case '0': return g(7, 5, 5, 5, 7);
-    case '1': return g(2, 6, 2, 2, 7);
-    case '2': return g(7, 1, 7, 4, 7);
-    case '3': return g(7, 1, 7, 1, 7);
-    case '4': return g(5, 5, 7, 1, 1);
-    case '5': return g(7, 4, 7, 1, 7);
-    case '6': return g(7, 4, 7, 5, 7);
-    case '7': return g(7, 1, 1, 1, 1);
-    case '8': return g(7, 5, 7, 5, 7);
-    case '9': return g(7, 5, 7, 1, 7);
-    case 'A': return g(2, 5, 7, 5, 5);
-    case 'B': return g(6, 5, 6, 5, 6);
-    case 'C': return g(3, 4, 4, 4, 3);
-    case 'D': return g(6, 5, 5, 5, 6);
-    case 'E': return g(7, 4, 6, 4, 7);
-    case 'F': return g(7, 4, 6, 4, 4);
-    case 'G': return g(3, 4, 5, 5, 3);
-    case 'H': return g(5, 5, 7, 5, 5);
-    case 'I': return g(7, 2, 2, 2, 7);
-    case 'J': return g(1, 1, 1, 5, 2);
-    case 'K': return g(5, 5, 6, 5, 5);
-    case 'L': return g(4, 4, 4, 4, 7);
-    case 'M': return g(5, 7, 7, 5, 5);
-    case 'N': return g(6, 5, 5, 5, 5);
-    case 'O': return g(2, 5, 5, 5, 2);
-    case 'P': return g(6, 5, 6, 4, 4);
-    case 'Q': return g(2, 5, 5, 6, 3);
-    case 'R': return g(6, 5, 6, 5, 5);
-    case 'S': return g(3, 4, 2, 1, 6);
-    case 'T': return g(7, 2, 2, 2, 2);
-    case 'U': return g(5, 5, 5, 5, 7);
-    case 'V': return g(5, 5, 5, 5, 2);
-    case 'W': return g(5, 5, 7, 7, 5);
-    case 'X': return g(5, 5, 2, 5, 5);
-    case 'Y': return g(5, 5, 2, 2, 2);
-    case 'Z': return g(7, 1, 2, 4, 7);
-    case '.': return g(0, 0, 0, 0, 2);
-    case ',': return g(0, 0, 0, 2, 4);
-    case '-': return g(0, 0, 7, 0, 0);
-    case '+': return g(0, 2, 7, 2, 0);
-    case '/': return g(1, 1, 2, 4, 4);
-    case '%': return g(5, 1, 2, 4, 5);
-    case ':': return g(0, 2, 0, 2, 0);
-    case '=': return g(0, 7, 0, 7, 0);
-    case '(': return g(1, 2, 2, 2, 1);
-    case ')': return g(4, 2, 2, 2, 4);
-    default: return 0;
+        case '0': return g(7, 5, 5, 5, 7);
+        case '1': return g(2, 6, 2, 2, 7);
+        case '2': return g(7, 1, 7, 4, 7);
+        case '3': return g(7, 1, 7, 1, 7);
+        case '4': return g(5, 5, 7, 1, 1);
+        case '5': return g(7, 4, 7, 1, 7);
+        case '6': return g(7, 4, 7, 5, 7);
+        case '7': return g(7, 1, 1, 1, 1);
+        case '8': return g(7, 5, 7, 5, 7);
+        case '9': return g(7, 5, 7, 1, 7);
+        case 'A': return g(2, 5, 7, 5, 5);
+        case 'B': return g(6, 5, 6, 5, 6);
+        case 'C': return g(3, 4, 4, 4, 3);
+        case 'D': return g(6, 5, 5, 5, 6);
+        case 'E': return g(7, 4, 6, 4, 7);
+        case 'F': return g(7, 4, 6, 4, 4);
+        case 'G': return g(3, 4, 5, 5, 3);
+        case 'H': return g(5, 5, 7, 5, 5);
+        case 'I': return g(7, 2, 2, 2, 7);
+        case 'J': return g(1, 1, 1, 5, 2);
+        case 'K': return g(5, 5, 6, 5, 5);
+        case 'L': return g(4, 4, 4, 4, 7);
+        case 'M': return g(5, 7, 7, 5, 5);
+        case 'N': return g(6, 5, 5, 5, 5);
+        case 'O': return g(2, 5, 5, 5, 2);
+        case 'P': return g(6, 5, 6, 4, 4);
+        case 'Q': return g(2, 5, 5, 6, 3);
+        case 'R': return g(6, 5, 6, 5, 5);
+        case 'S': return g(3, 4, 2, 1, 6);
+        case 'T': return g(7, 2, 2, 2, 2);
+        case 'U': return g(5, 5, 5, 5, 7);
+        case 'V': return g(5, 5, 5, 5, 2);
+        case 'W': return g(5, 5, 7, 7, 5);
+        case 'X': return g(5, 5, 2, 5, 5);
+        case 'Y': return g(5, 5, 2, 2, 2);
+        case 'Z': return g(7, 1, 2, 4, 7);
+        case '.': return g(0, 0, 0, 0, 2);
+        case ',': return g(0, 0, 0, 2, 4);
+        case '-': return g(0, 0, 7, 0, 0);
+        case '+': return g(0, 2, 7, 2, 0);
+        case '/': return g(1, 1, 2, 4, 4);
+        case '%': return g(5, 1, 2, 4, 5);
+        case ':': return g(0, 2, 0, 2, 0);
+        case '=': return g(0, 7, 0, 7, 0);
+        case '(': return g(1, 2, 2, 2, 1);
+        case ')': return g(4, 2, 2, 2, 4);
+        default: return 0;
     }
 }
 
@@ -145,27 +145,26 @@ std::string short_number(double v) {
 
 const char* heatmap_unit(HeatmapField field) {
     switch (field) {
-    case HeatmapField::Time: return "NS/PX";
-    case HeatmapField::Covered: return "COVERED PX";
-    case HeatmapField::Shaded: return "SHADED PX";
-    case HeatmapField::Helper: return "HELPER PX";
-    case HeatmapField::Triangles: return "TRIANGLES";
-    case HeatmapField::Wet: return "WET PX";
+        case HeatmapField::Time: return "NS/PX";
+        case HeatmapField::Covered: return "COVERED PX";
+        case HeatmapField::Shaded: return "SHADED PX";
+        case HeatmapField::Helper: return "HELPER PX";
+        case HeatmapField::Triangles: return "TRIANGLES";
+        case HeatmapField::Wet: return "WET PX";
     }
     return "";
 }
-
 
 // The block's value: time per pixel inside the image (ns), or one of its counters; 0 if not finite.
 double block_value(const BlockCost& b, int pixels, HeatmapField field) {
     double v = 0.0;
     switch (field) {
-    case HeatmapField::Time: v = double(b.time_ns) / double(pixels); break;
-    case HeatmapField::Covered: v = b.covered; break;
-    case HeatmapField::Shaded: v = b.shaded; break;
-    case HeatmapField::Helper: v = b.helper; break;
-    case HeatmapField::Triangles: v = b.triangles; break;
-    case HeatmapField::Wet: v = b.wet; break;
+        case HeatmapField::Time: v = double(b.time_ns) / double(pixels); break;
+        case HeatmapField::Covered: v = b.covered; break;
+        case HeatmapField::Shaded: v = b.shaded; break;
+        case HeatmapField::Helper: v = b.helper; break;
+        case HeatmapField::Triangles: v = b.triangles; break;
+        case HeatmapField::Wet: v = b.wet; break;
     }
     return std::isfinite(v) ? v : 0.0;
 }

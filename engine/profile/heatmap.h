@@ -16,7 +16,7 @@ const char* heatmap_field_name(HeatmapField field);
 struct HeatmapImage {
     int width = 0, height = 0;  // map: blocks_x*8 x blocks_y*8, then the legend below
     int map_height = 0;
-    std::vector<uint8_t> rgb;   // 8-bit sRGB, interleaved
+    std::vector<uint8_t> rgb;                 // 8-bit sRGB, interleaved
     double min_value = 0.0, max_value = 0.0;  // the colour scale's ends (the legend's labels)
     double data_max = 0.0;  // the largest value; above max_value for time, whose scale ends at the 99th percentile
 };

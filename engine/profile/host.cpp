@@ -47,41 +47,41 @@ std::vector<std::pair<std::string, std::string>> cpuinfo_fields(const std::strin
 // reference manuals, MIDR_EL1.PartNum).
 const char* arm_implementer_name(unsigned long code) {
     switch (code) {
-    case 0x41: return "Arm";
-    case 0x42: return "Broadcom";
-    case 0x43: return "Cavium";
-    case 0x46: return "Fujitsu";
-    case 0x48: return "HiSilicon";
-    case 0x4e: return "NVIDIA";
-    case 0x51: return "Qualcomm";
-    case 0x53: return "Samsung";
-    case 0x61: return "Apple";
-    case 0xc0: return "Ampere";
-    default: return nullptr;
+        case 0x41: return "Arm";
+        case 0x42: return "Broadcom";
+        case 0x43: return "Cavium";
+        case 0x46: return "Fujitsu";
+        case 0x48: return "HiSilicon";
+        case 0x4e: return "NVIDIA";
+        case 0x51: return "Qualcomm";
+        case 0x53: return "Samsung";
+        case 0x61: return "Apple";
+        case 0xc0: return "Ampere";
+        default: return nullptr;
     }
 }
 
 const char* arm_part_name(unsigned long part) {
     switch (part) {
-    case 0xd03: return "Cortex-A53";
-    case 0xd04: return "Cortex-A35";
-    case 0xd05: return "Cortex-A55";
-    case 0xd07: return "Cortex-A57";
-    case 0xd08: return "Cortex-A72";
-    case 0xd09: return "Cortex-A73";
-    case 0xd0a: return "Cortex-A75";
-    case 0xd0b: return "Cortex-A76";
-    case 0xd0c: return "Neoverse-N1";
-    case 0xd0d: return "Cortex-A77";
-    case 0xd40: return "Neoverse-V1";
-    case 0xd41: return "Cortex-A78";
-    case 0xd44: return "Cortex-X1";
-    case 0xd46: return "Cortex-A510";
-    case 0xd47: return "Cortex-A710";
-    case 0xd48: return "Cortex-X2";
-    case 0xd49: return "Neoverse-N2";
-    case 0xd4f: return "Neoverse-V2";
-    default: return nullptr;
+        case 0xd03: return "Cortex-A53";
+        case 0xd04: return "Cortex-A35";
+        case 0xd05: return "Cortex-A55";
+        case 0xd07: return "Cortex-A57";
+        case 0xd08: return "Cortex-A72";
+        case 0xd09: return "Cortex-A73";
+        case 0xd0a: return "Cortex-A75";
+        case 0xd0b: return "Cortex-A76";
+        case 0xd0c: return "Neoverse-N1";
+        case 0xd0d: return "Cortex-A77";
+        case 0xd40: return "Neoverse-V1";
+        case 0xd41: return "Cortex-A78";
+        case 0xd44: return "Cortex-X1";
+        case 0xd46: return "Cortex-A510";
+        case 0xd47: return "Cortex-A710";
+        case 0xd48: return "Cortex-X2";
+        case 0xd49: return "Neoverse-N2";
+        case 0xd4f: return "Neoverse-V2";
+        default: return nullptr;
     }
 }
 

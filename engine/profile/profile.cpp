@@ -46,11 +46,10 @@ std::vector<StageCost> frame_stages(const Frame& frame, double srgb_ms) {
         s.push_back({"threshold noise", "tiles; shading part: w_P(t), 3D Perlin", p.threshold_noise_ms * part});
         s.push_back({"BRDF", "tiles; shading part: wet mix + Lambert + Cook-Torrance", p.brdf_ms * part});
         s.push_back({"probe sampling", "tiles; shading part", p.probe_ms * part});
-        if (!small_rest)
-            s.push_back({"shading rest", "tiles; shade_thread_ms not in the parts", rest * scale});
+        if (!small_rest) s.push_back({"shading rest", "tiles; shade_thread_ms not in the parts", rest * scale});
     } else {
-        s.push_back({"shading", "tiles; not split (the pipeline gave no FrameProfile parts)",
-                     t.shade_thread_ms * scale});
+        s.push_back(
+            {"shading", "tiles; not split (the pipeline gave no FrameProfile parts)", t.shade_thread_ms * scale});
     }
     double resolve = t.write_thread_ms * scale + srgb_ms;
     if (thread_sum <= 0.0) resolve += t.tiles_ms;  // nothing timed inside the tiles: background fill only

@@ -19,8 +19,8 @@ namespace wc {
 
 struct StageCost {
     std::string name;
-    std::string note;     // how it was measured
-    double wall_ms = 0.0; // frame wall time attributed to the stage
+    std::string note;        // how it was measured
+    double wall_ms = 0.0;    // frame wall time attributed to the stage
     double serial_ms = 0.0;  // the part of wall_ms that runs on one thread (the others idle)
 };
 
@@ -35,7 +35,7 @@ struct ProfileRequest {
     RenderSettings settings;  // profile is forced on
     int frames = 5;           // profiled frames (median), after `warmup` untimed ones
     int warmup = 1;
-    int simd_bits = 0;        // > 0: dispatch to the best SIMD target at most this wide
+    int simd_bits = 0;  // > 0: dispatch to the best SIMD target at most this wide
     // Probe mode: the probes and each instance's probe (Renderer::set_probes); empty: none.
     std::vector<ProbeView> probes;
     std::vector<int> instance_probe;
@@ -45,15 +45,15 @@ struct ProfileResult {
     int width = 0, height = 0, threads = 0, frames = 0;
     std::string simd_target;
     int simd_bits = 0;
-    FrameCounters counters;        // deterministic: identical in every frame
+    FrameCounters counters;  // deterministic: identical in every frame
     // The median frame (by total_ms + srgb_ms; the lower middle one for an even count): its
     // stages, which add up to its time.
     std::vector<StageCost> stages;
-    double frame_ms = 0.0;         // its total_ms + srgb_ms
-    double total_ms = 0.0;         // its pipeline total_ms
-    double srgb_ms = 0.0;          // its sRGB conversion
-    bool shade_split = false;      // the pipeline filled FrameProfile's shading parts
-    FrameProfile profile;          // the last frame's blocks, time_ns the per-block median
+    double frame_ms = 0.0;     // its total_ms + srgb_ms
+    double total_ms = 0.0;     // its pipeline total_ms
+    double srgb_ms = 0.0;      // its sRGB conversion
+    bool shade_split = false;  // the pipeline filled FrameProfile's shading parts
+    FrameProfile profile;      // the last frame's blocks, time_ns the per-block median
 };
 
 // Renders request.frames profiled frames (after the warm-up) and keeps the median one. Throws wc::Error

@@ -128,7 +128,8 @@ ojson device_json(const DeviceVerdict& v) {
     d["cut_first"] = v.cut_first;
     ojson st = ojson::array();
     for (const StageBudget& s : v.stages)
-        st.push_back({{"name", s.name}, {"cycles_per_px", s.device_cycles_per_pixel}, {"budget_share", s.budget_share}});
+        st.push_back(
+            {{"name", s.name}, {"cycles_per_px", s.device_cycles_per_pixel}, {"budget_share", s.budget_share}});
     d["stages"] = st;
     return d;
 }
@@ -185,8 +186,8 @@ std::string format_device(const DeviceVerdict& v) {
     const DeviceProfile& d = v.device;
     std::string s;
     s += fmt("\nDevice %s (%s)\n", d.name.c_str(), d.file.c_str());
-    s += fmt("  %d cores x %.2f GHz, %d-bit SIMD, %dx%d at %g fps, core factor %g\n", d.cores, d.clock_ghz,
-             d.simd_bits, v.width, v.height, d.fps, d.core_factor);
+    s += fmt("  %d cores x %.2f GHz, %d-bit SIMD, %dx%d at %g fps, core factor %g\n", d.cores, d.clock_ghz, d.simd_bits,
+             v.width, v.height, d.fps, d.core_factor);
     s += fmt("  ran as: %d thread%s, SIMD %s (%d-bit), %dx%d\n", v.threads_used, v.threads_used == 1 ? "" : "s",
              v.simd_target.c_str(), v.simd_bits, v.width, v.height);
     if (v.host_has_fewer_cores)

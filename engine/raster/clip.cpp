@@ -13,12 +13,12 @@ struct PlaneSet {
     static constexpr int kCount = 6;
     double distance(int plane, const glm::dvec4& c) const {
         switch (plane) {
-            case 0: return c.z + c.w;              // near
-            case 1: return c.w - c.z;              // far
-            case 2: return guard_x * c.w - c.x;    // guard band right
-            case 3: return guard_x * c.w + c.x;    // guard band left
-            case 4: return guard_y * c.w - c.y;    // guard band top
-            default: return guard_y * c.w + c.y;   // guard band bottom
+            case 0: return c.z + c.w;             // near
+            case 1: return c.w - c.z;             // far
+            case 2: return guard_x * c.w - c.x;   // guard band right
+            case 3: return guard_x * c.w + c.x;   // guard band left
+            case 4: return guard_y * c.w - c.y;   // guard band top
+            default: return guard_y * c.w + c.y;  // guard band bottom
         }
     }
 };

@@ -25,7 +25,12 @@ inline constexpr double kMaxClipRatio = 4398046511104.0;  // 2^42
 
 // Per-vertex outcode bits (GL clip space: -w <= x, y, z <= w inside the frustum).
 enum : uint16_t {
-    kOutRight = 1, kOutLeft = 2, kOutTop = 4, kOutBottom = 8, kOutNear = 16, kOutFar = 32,  // frustum
+    kOutRight = 1,
+    kOutLeft = 2,
+    kOutTop = 4,
+    kOutBottom = 8,
+    kOutNear = 16,
+    kOutFar = 32,        // frustum
     kOutGuard = 64,      // outside the guard band: needs clipping
     kOutNonFinite = 128  // NaN or Inf in what the vertex carries (set by the vertex stage)
 };

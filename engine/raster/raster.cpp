@@ -32,8 +32,8 @@ namespace {
 
 const glm::vec3 kIdentityBary[3] = {glm::vec3(1, 0, 0), glm::vec3(0, 1, 0), glm::vec3(0, 0, 1)};
 
-bool setup_core(const ScreenVertex* v[3], const glm::vec3* bary[3], bool clipped, int width, int height,
-                CullMode cull, uint32_t source, SetupTriangle& out) {
+bool setup_core(const ScreenVertex* v[3], const glm::vec3* bary[3], bool clipped, int width, int height, CullMode cull,
+                uint32_t source, SetupTriangle& out) {
     // Twice the signed area in y-down screen space: negative for glTF/GL front faces (CCW).
     int64_t area2 = (v[1]->x - v[0]->x) * (v[2]->y - v[0]->y) - (v[2]->x - v[0]->x) * (v[1]->y - v[0]->y);
     if (area2 == 0) return false;

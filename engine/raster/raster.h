@@ -16,10 +16,10 @@
 
 namespace wc {
 
-inline constexpr int kSubpixelBits = 8;                 // 1/256 pixel vertex precision
+inline constexpr int kSubpixelBits = 8;  // 1/256 pixel vertex precision
 inline constexpr int kSubpixelOne = 1 << kSubpixelBits;
-inline constexpr int kTileSize = 64;                    // pixels per tile side (binning unit)
-inline constexpr int kBlockSize = 8;                    // pixels per block side (coverage mask unit)
+inline constexpr int kTileSize = 64;  // pixels per tile side (binning unit)
+inline constexpr int kBlockSize = 8;  // pixels per block side (coverage mask unit)
 inline constexpr int kBlocksPerTile = kTileSize / kBlockSize;
 // Largest image side. With the guard band (clip.h), fixed-point vertices stay within 2^23 and
 // edge-function products within 2^47: int64 is exact.
@@ -38,11 +38,11 @@ struct SetupTriangle {
     float l1_0, l1_dx, l1_dy, l2_0, l2_dx, l2_dy;
     // NDC depth, affine in screen space: z = (z0 + z_dx (x - min_x)) + z_dy (y - min_y).
     float z0, z_dx, z_dy;
-    float inv_w[3];    // 1 / w of the three vertices (for perspective correction)
+    float inv_w[3];            // 1 / w of the three vertices (for perspective correction)
     glm::vec3 source_bary[3];  // barycentrics of each vertex in the source triangle
-    uint32_t source;   // index of the source triangle in the frame's triangle list
-    bool back_facing;  // drawn from its back (double-sided materials): flip the normal
-    bool clipped;      // source_bary is not the identity
+    uint32_t source;           // index of the source triangle in the frame's triangle list
+    bool back_facing;          // drawn from its back (double-sided materials): flip the normal
+    bool clipped;              // source_bary is not the identity
 };
 
 // A vertex projected to the screen: 8.8 fixed-point position (rows top to bottom), NDC depth

@@ -38,7 +38,9 @@ template <class DF>
 struct DepthPlane {
     hn::Vec<DF> z0, z_dx, z_dy, minus_one, id;
     DepthPlane(DF df, const SetupTriangle& tri, uint32_t triangle_id)
-        : z0(hn::Set(df, tri.z0)), z_dx(hn::Set(df, tri.z_dx)), z_dy(hn::Set(df, tri.z_dy)),
+        : z0(hn::Set(df, tri.z0)),
+          z_dx(hn::Set(df, tri.z_dx)),
+          z_dy(hn::Set(df, tri.z_dy)),
           minus_one(hn::Set(df, -1.0f)),
           id(hn::BitCast(df, hn::Set(hn::RebindToSigned<DF>(), int32_t(triangle_id)))) {}
 };
@@ -77,8 +79,9 @@ HWY_INLINE void RasterTriangle(const SetupTriangle& tri, uint32_t id, const Tile
     const auto lane_col = hn::And(iota, seven), lane_row = hn::ShiftRight<3>(iota);
     hn::Vec<decltype(di)> step[3];
     for (int k = 0; k < 3; ++k)
-        step[k] = hn::Add(hn::Mul(hn::Set(di, int32_t(std::clamp<int64_t>(tri.a[k], -kInt32Safe, kInt32Safe))), lane_col),
-                          hn::Mul(hn::Set(di, int32_t(std::clamp<int64_t>(tri.b[k], -kInt32Safe, kInt32Safe))), lane_row));
+        step[k] =
+            hn::Add(hn::Mul(hn::Set(di, int32_t(std::clamp<int64_t>(tri.a[k], -kInt32Safe, kInt32Safe))), lane_col),
+                    hn::Mul(hn::Set(di, int32_t(std::clamp<int64_t>(tri.b[k], -kInt32Safe, kInt32Safe))), lane_row));
     // A small triangle (every edge at most 16 pixels along x and y: the bench cloth's are ~3)
     // has |E| < 2^26 anywhere in the blocks it touches, so each block evaluates all three edges
     // per pixel in int32 without the per-edge accept / reject classification, whose branches
@@ -100,7 +103,8 @@ HWY_INLINE void RasterTriangle(const SetupTriangle& tri, uint32_t id, const Tile
                 const int block = by * kBlocksPerTile + bx;
                 ++counts.blocks;
                 if (counts.block_triangles) ++counts.block_triangles[block];
-                const auto c0 = hn::Set(di, lb.lx0 - bx * kBlockSize - 1), c1 = hn::Set(di, lb.lx1 - bx * kBlockSize + 1);
+                const auto c0 = hn::Set(di, lb.lx0 - bx * kBlockSize - 1),
+                           c1 = hn::Set(di, lb.lx1 - bx * kBlockSize + 1);
                 const auto ox = hn::Set(di, X0 - tri.min_x);
                 int32_t e0[3];
                 for (int k = 0; k < 3; ++k) e0[k] = int32_t(tri.a[k] * X0 + tri.b[k] * Y0 + tri.c[k]);
@@ -109,9 +113,11 @@ HWY_INLINE void RasterTriangle(const SetupTriangle& tri, uint32_t id, const Tile
                 for (size_t j = row_first * 8 / N * N; j < row_last * 8 + 8; j += N) {
                     const auto p = hn::Add(iota, hn::Set(di, int32_t(j)));
                     const auto col = hn::And(p, seven), row = hn::ShiftRight<3>(p);
-                    auto m = hn::And(hn::And(hn::Gt(col, c0), hn::Lt(col, c1)), hn::And(hn::Gt(row, r0), hn::Lt(row, r1)));
+                    auto m =
+                        hn::And(hn::And(hn::Gt(col, c0), hn::Lt(col, c1)), hn::And(hn::Gt(row, r0), hn::Lt(row, r1)));
                     for (int k = 0; k < 3; ++k) {
-                        const int32_t start = e0[k] + int32_t(tri.a[k]) * int32_t(j & 7) + int32_t(tri.b[k]) * int32_t(j >> 3);
+                        const int32_t start =
+                            e0[k] + int32_t(tri.a[k]) * int32_t(j & 7) + int32_t(tri.b[k]) * int32_t(j >> 3);
                         m = hn::And(m, hn::Gt(hn::Add(hn::Set(di, start), step[k]), hn::Set(di, -1)));
                     }
                     DepthTestVector(di, df, plane, m, hn::Add(ox, col), hn::Add(oy, row), dblock, iblock, j, block,
@@ -190,8 +196,10 @@ void RasterTriangles(const SetupTriangle* const* tris, uint32_t count, const Til
 // Perspective-correct source barycentrics, the vector twin of pixel_bary.
 template <class DF, class VF>
 HWY_INLINE void VecBary(DF df, const SetupTriangle& t, VF fx, VF fy, VF& b0, VF& b1, VF& b2) {
-    const auto l1 = hn::Add(hn::Add(hn::Set(df, t.l1_0), hn::Mul(hn::Set(df, t.l1_dx), fx)), hn::Mul(hn::Set(df, t.l1_dy), fy));
-    const auto l2 = hn::Add(hn::Add(hn::Set(df, t.l2_0), hn::Mul(hn::Set(df, t.l2_dx), fx)), hn::Mul(hn::Set(df, t.l2_dy), fy));
+    const auto l1 =
+        hn::Add(hn::Add(hn::Set(df, t.l1_0), hn::Mul(hn::Set(df, t.l1_dx), fx)), hn::Mul(hn::Set(df, t.l1_dy), fy));
+    const auto l2 =
+        hn::Add(hn::Add(hn::Set(df, t.l2_0), hn::Mul(hn::Set(df, t.l2_dx), fx)), hn::Mul(hn::Set(df, t.l2_dy), fy));
     const auto l0 = hn::Sub(hn::Sub(hn::Set(df, 1.0f), l1), l2);
     const auto q0 = hn::Mul(l0, hn::Set(df, t.inv_w[0]));
     const auto q1 = hn::Mul(l1, hn::Set(df, t.inv_w[1]));
@@ -204,9 +212,12 @@ HWY_INLINE void VecBary(DF df, const SetupTriangle& t, VF fx, VF fy, VF& b0, VF&
     b2 = hn::IfThenElse(ok, hn::Mul(q2, r), l2);
     if (t.clipped) {
         const glm::vec3* S = t.source_bary;
-        const auto c0 = hn::Add(hn::Add(hn::Mul(b0, hn::Set(df, S[0].x)), hn::Mul(b1, hn::Set(df, S[1].x))), hn::Mul(b2, hn::Set(df, S[2].x)));
-        const auto c1 = hn::Add(hn::Add(hn::Mul(b0, hn::Set(df, S[0].y)), hn::Mul(b1, hn::Set(df, S[1].y))), hn::Mul(b2, hn::Set(df, S[2].y)));
-        const auto c2 = hn::Add(hn::Add(hn::Mul(b0, hn::Set(df, S[0].z)), hn::Mul(b1, hn::Set(df, S[1].z))), hn::Mul(b2, hn::Set(df, S[2].z)));
+        const auto c0 = hn::Add(hn::Add(hn::Mul(b0, hn::Set(df, S[0].x)), hn::Mul(b1, hn::Set(df, S[1].x))),
+                                hn::Mul(b2, hn::Set(df, S[2].x)));
+        const auto c1 = hn::Add(hn::Add(hn::Mul(b0, hn::Set(df, S[0].y)), hn::Mul(b1, hn::Set(df, S[1].y))),
+                                hn::Mul(b2, hn::Set(df, S[2].y)));
+        const auto c2 = hn::Add(hn::Add(hn::Mul(b0, hn::Set(df, S[0].z)), hn::Mul(b1, hn::Set(df, S[1].z))),
+                                hn::Mul(b2, hn::Set(df, S[2].z)));
         b0 = c0, b1 = c1, b2 = c2;
     }
 }
@@ -255,7 +266,8 @@ void GatherTriangle(const wc::GatherTriangle& g, uint32_t id, const TileRegion& 
                 hn::StoreU(run, di, pixel + end);
                 // Lanes from (end - first) on take the run, rotated to start there.
                 const auto filled = hn::Set(di, int32_t(end - first));
-                const auto rotated = hn::TableLookupLanes(run, hn::IndicesFromVec(di, hn::And(hn::Sub(iota, filled), lane_mask)));
+                const auto rotated =
+                    hn::TableLookupLanes(run, hn::IndicesFromVec(di, hn::And(hn::Sub(iota, filled), lane_mask)));
                 packed = hn::IfThenElse(hn::Gt(iota, hn::Sub(filled, hn::Set(di, 1))), rotated, packed);
                 end += uint32_t(hn::CountTrue(di, m));
             }
@@ -297,9 +309,12 @@ void GatherTriangle(const wc::GatherTriangle& g, uint32_t id, const TileRegion& 
         hn::StoreU(hn::Mul(sign, VecLerp3(df, b0, b1, b2, A.n[0], B.n[0], C.n[0])), df, batch.nx + k);
         hn::StoreU(hn::Mul(sign, VecLerp3(df, b0, b1, b2, A.n[1], B.n[1], C.n[1])), df, batch.ny + k);
         hn::StoreU(hn::Mul(sign, VecLerp3(df, b0, b1, b2, A.n[2], B.n[2], C.n[2])), df, batch.nz + k);
-        hn::StoreU(hn::Sub(hn::Set(df, g.camera[0]), VecLerp3(df, b0, b1, b2, A.wp[0], B.wp[0], C.wp[0])), df, batch.vx + k);
-        hn::StoreU(hn::Sub(hn::Set(df, g.camera[1]), VecLerp3(df, b0, b1, b2, A.wp[1], B.wp[1], C.wp[1])), df, batch.vy + k);
-        hn::StoreU(hn::Sub(hn::Set(df, g.camera[2]), VecLerp3(df, b0, b1, b2, A.wp[2], B.wp[2], C.wp[2])), df, batch.vz + k);
+        hn::StoreU(hn::Sub(hn::Set(df, g.camera[0]), VecLerp3(df, b0, b1, b2, A.wp[0], B.wp[0], C.wp[0])), df,
+                   batch.vx + k);
+        hn::StoreU(hn::Sub(hn::Set(df, g.camera[1]), VecLerp3(df, b0, b1, b2, A.wp[1], B.wp[1], C.wp[1])), df,
+                   batch.vy + k);
+        hn::StoreU(hn::Sub(hn::Set(df, g.camera[2]), VecLerp3(df, b0, b1, b2, A.wp[2], B.wp[2], C.wp[2])), df,
+                   batch.vz + k);
         if (g.derivatives) {
             hn::Vec<decltype(df)> x0, x1, x2, y0, y1, y2;
             VecBary(df, t, hn::Add(fx, one), fy, x0, x1, x2);
@@ -371,17 +386,17 @@ HWY_EXPORT(GatherTriangle);
 HWY_EXPORT(ResolveTile);
 
 void resolve_tile_simd(const TileRegion& tile, const uint32_t* ids, const float* r, const float* g, const float* b,
-                  const float background[3], float* frame_rgb, int frame_width) {
+                       const float background[3], float* frame_rgb, int frame_width) {
     HWY_DYNAMIC_DISPATCH(ResolveTile)(tile, ids, r, g, b, background, frame_rgb, frame_width);
 }
 
 void raster_triangles_simd(const SetupTriangle* const* tris, uint32_t count, const TileRegion& tile, float* depth,
-                      uint32_t* ids, RasterCounts& counts) {
+                           uint32_t* ids, RasterCounts& counts) {
     HWY_DYNAMIC_DISPATCH(RasterTriangles)(tris, count, tile, depth, ids, counts);
 }
 
 void gather_triangle_simd(const GatherTriangle& g, uint32_t id, const TileRegion& tile, const uint32_t* ids,
-                     GatherBatch& batch, GatherCounts& counts) {
+                          GatherBatch& batch, GatherCounts& counts) {
     HWY_DYNAMIC_DISPATCH(GatherTriangle)(g, id, tile, ids, batch, counts);
 }
 }  // namespace wc

@@ -18,8 +18,8 @@ inline int tile_pixel_index(int lx, int ly) {
 }
 
 struct TileRegion {
-    int x0, y0;          // tile origin in pixels
-    int width, height;   // tile size (smaller at the image's right and bottom edges)
+    int x0, y0;         // tile origin in pixels
+    int width, height;  // tile size (smaller at the image's right and bottom edges)
 };
 
 inline constexpr uint32_t kNoTriangle = 0xffffffffu;
@@ -41,30 +41,30 @@ void raster_triangle_reference(const SetupTriangle& tri, uint32_t id, const Tile
 // One call per tile rather than per triangle keeps the kernel's constants in registers and lets
 // it fetch the next triangles ahead (a bin's triangles lie in their chunks' arrays, not in order).
 void raster_triangles_simd(const SetupTriangle* const* tris, uint32_t count, const TileRegion& tile, float* depth,
-                      uint32_t* ids, RasterCounts& counts);
+                           uint32_t* ids, RasterCounts& counts);
 
 // What the gather interpolates of one vertex, packed in one 48-byte record of the frame's
 // vertex array (written by the vertex stage) rather than read from four arrays.
 struct alignas(16) GatherVertex {
-    float u, v;        // TEXCOORD_0
-    float p[3];        // object-space position (noise domain)
-    float n[3];        // world normal
-    float wp[3];       // world position
-    float st;          // the static term n01(F_a p)^f, when GatherTriangle::has_static
+    float u, v;   // TEXCOORD_0
+    float p[3];   // object-space position (noise domain)
+    float n[3];   // world normal
+    float wp[3];  // world position
+    float st;     // the static term n01(F_a p)^f, when GatherTriangle::has_static
 };
 
 // What the gather needs of one triangle: its screen planes and its source vertices.
 struct GatherTriangle {
     const SetupTriangle* setup;
     const GatherVertex* vertex[3];  // the source triangle's vertices, in order
-    float normal_sign;  // -1 for a back face drawn double-sided (glTF: back faces use -n), else 1
-    float camera[3];    // camera position, for the view vector
+    float normal_sign;              // -1 for a back face drawn double-sided (glTF: back faces use -n), else 1
+    float camera[3];                // camera position, for the view vector
     // What the material reads, so a dry untextured one (the bench's ground: two thirds of its
     // pixels) gets only normals and view vectors: uv for textures and the wet mask (derivatives
     // imply it), the object position for the wet mask's noise.
     bool needs_uv = true;
     bool needs_position = true;
-    bool derivatives;   // compute uv derivatives (textured materials)
+    bool derivatives;  // compute uv derivatives (textured materials)
     // Interpolate GatherVertex::st into GatherBatch::st (quality option
     // RenderSettings::static_per_vertex).
     bool has_static = false;
@@ -80,15 +80,14 @@ struct GatherBatch {
     alignas(64) float px[kCapacity + kPad], py[kCapacity + kPad], pz[kCapacity + kPad];
     alignas(64) float nx[kCapacity + kPad], ny[kCapacity + kPad], nz[kCapacity + kPad];
     alignas(64) float vx[kCapacity + kPad], vy[kCapacity + kPad], vz[kCapacity + kPad];
-    alignas(64) float dudx[kCapacity + kPad], dvdx[kCapacity + kPad], dudy[kCapacity + kPad],
-        dvdy[kCapacity + kPad];
+    alignas(64) float dudx[kCapacity + kPad], dvdx[kCapacity + kPad], dudy[kCapacity + kPad], dvdy[kCapacity + kPad];
     alignas(64) float st[kCapacity + kPad];        // the static term, when the triangle has it
     alignas(64) uint32_t pixel[kCapacity + kPad];  // tile pixel index (block-major)
 };
 
 struct GatherCounts {
-    uint64_t shaded = 0;   // visible pixels appended
-    uint64_t helpers = 0;  // 2x2 quad lanes the triangle touches but does not own
+    uint64_t shaded = 0;                // visible pixels appended
+    uint64_t helpers = 0;               // 2x2 quad lanes the triangle touches but does not own
     uint32_t* block_helpers = nullptr;  // optional per-block tally (by * kBlocksPerTile + bx)
 };
 
@@ -98,14 +97,14 @@ struct GatherCounts {
 void gather_triangle_reference(const GatherTriangle& tri, uint32_t id, const TileRegion& tile, const uint32_t* ids,
                                GatherBatch& batch, GatherCounts& counts);
 void gather_triangle_simd(const GatherTriangle& tri, uint32_t id, const TileRegion& tile, const uint32_t* ids,
-                     GatherBatch& batch, GatherCounts& counts);
+                          GatherBatch& batch, GatherCounts& counts);
 
 // Writes the tile's colours (block-major planes, as ids) into the rows of a linear RGB
 // framebuffer `frame_width` pixels wide, and `background` where ids holds kNoTriangle.
-void resolve_tile_reference(const TileRegion& tile, const uint32_t* ids, const float* r, const float* g,
-                            const float* b, const float background[3], float* frame_rgb, int frame_width);
+void resolve_tile_reference(const TileRegion& tile, const uint32_t* ids, const float* r, const float* g, const float* b,
+                            const float background[3], float* frame_rgb, int frame_width);
 void resolve_tile_simd(const TileRegion& tile, const uint32_t* ids, const float* r, const float* g, const float* b,
-                  const float background[3], float* frame_rgb, int frame_width);
+                       const float background[3], float* frame_rgb, int frame_width);
 
 // Number of pixels of the triangle's bounds inside the tile (an upper bound of what it appends).
 uint32_t bounds_pixels_in_tile(const SetupTriangle& tri, const TileRegion& tile);

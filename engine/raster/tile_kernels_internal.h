@@ -21,7 +21,7 @@ inline LocalBounds local_bounds(const SetupTriangle& tri, const TileRegion& tile
 
 // 2x2 quads of an 8x8 block touched by a 64-bit row-major pixel mask.
 inline int quads_touched(uint64_t mask) {
-    uint64_t pairs = (mask | (mask >> 1)) & 0x5555555555555555ull;   // even columns
+    uint64_t pairs = (mask | (mask >> 1)) & 0x5555555555555555ull;    // even columns
     uint64_t quads = (pairs | (pairs >> 8)) & 0x00ff00ff00ff00ffull;  // even rows
     return std::popcount(quads);
 }

@@ -123,12 +123,13 @@ void gather_triangle_reference(const GatherTriangle& g, uint32_t id, const TileR
             int n = std::popcount(visible);
             counts.shaded += n;
             counts.helpers += 4 * quads_touched(visible) - n;
-            if (counts.block_helpers) counts.block_helpers[by * kBlocksPerTile + bx] += uint32_t(4 * quads_touched(visible) - n);
+            if (counts.block_helpers)
+                counts.block_helpers[by * kBlocksPerTile + bx] += uint32_t(4 * quads_touched(visible) - n);
         }
 }
 
-void resolve_tile_reference(const TileRegion& tile, const uint32_t* ids, const float* r, const float* g,
-                            const float* b, const float background[3], float* frame_rgb, int frame_width) {
+void resolve_tile_reference(const TileRegion& tile, const uint32_t* ids, const float* r, const float* g, const float* b,
+                            const float background[3], float* frame_rgb, int frame_width) {
     for (int ly = 0; ly < tile.height; ++ly) {
         float* row = frame_rgb + (size_t(tile.y0 + ly) * size_t(frame_width) + size_t(tile.x0)) * 3;
         for (int lx = 0; lx < tile.width; ++lx)

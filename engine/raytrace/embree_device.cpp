@@ -18,7 +18,6 @@ const char* embree_error_name(RTCError code) {
     return "error";
 }
 
-
 EmbreeDevice::EmbreeDevice() {
     device_ = rtcNewDevice(nullptr);
     if (!device_) {

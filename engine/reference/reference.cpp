@@ -47,8 +47,8 @@ inline double unit_double(uint64_t bits) { return double(bits >> 11) * 0x1.0p-53
 
 void validate(const ReferenceSettings& s) {
     if (s.width < 1 || s.height < 1 || s.width > kMaxImageSide || s.height > kMaxImageSide)
-        fail("reference: image size " + std::to_string(s.width) + "x" + std::to_string(s.height) +
-             " is outside 1x1.." + std::to_string(kMaxImageSide) + "x" + std::to_string(kMaxImageSide));
+        fail("reference: image size " + std::to_string(s.width) + "x" + std::to_string(s.height) + " is outside 1x1.." +
+             std::to_string(kMaxImageSide) + "x" + std::to_string(kMaxImageSide));
     if (!std::isfinite(s.time) || s.time < 0.0) fail("reference: time must be a finite number >= 0");
     if (s.threads < 0) fail("reference: threads must be >= 0 (0: all cores)");
     if (s.samples_per_side < 1 || s.samples_per_side > 64)
@@ -61,9 +61,9 @@ void validate(const ReferenceSettings& s) {
 // (and far) plane of the camera make_frame_setup used.
 struct RayCamera {
     glm::dvec3 origin;
-    glm::dmat3 axes;     // camera -> world rotation
-    double p00, p11;     // the projection's x and y scale
-    float tnear, tfar;   // tfar: infinity for an infinite projection
+    glm::dmat3 axes;    // camera -> world rotation
+    double p00, p11;    // the projection's x and y scale
+    float tnear, tfar;  // tfar: infinity for an infinite projection
     int width, height;
 };
 

@@ -14,10 +14,10 @@ namespace wc {
 struct ReferenceSettings {
     int width = 1280;
     int height = 720;
-    int threads = 0;            // 0: every core
-    double time = 0.3;          // wet animation time t (spec 2.2)
+    int threads = 0;                           // 0: every core
+    double time = 0.3;                         // wet animation time t (spec 2.2)
     ShadingMode mode = ShadingMode::Analytic;  // analytic or wetmask; probe is refused
-    int samples_per_side = 8;   // N: N x N stratified samples per pixel (1..64)
+    int samples_per_side = 8;                  // N: N x N stratified samples per pixel (1..64)
     // Jitter each sample inside its stratum (a fixed hash of pixel and sample: deterministic).
     // Off: samples at the strata centres, so N = 1 samples the pixel centre as the rasterizer.
     bool jitter = true;
@@ -28,7 +28,7 @@ struct ReferenceStats {
     uint64_t hits = 0;         // of those, rays that hit a visible (front or double-sided) face
     uint64_t wet_samples = 0;  // hits on wet materials with M > 0
     uint64_t wet_material_hits = 0;
-    double total_ms = 0;       // scene build + rendering
+    double total_ms = 0;  // scene build + rendering
 };
 
 // Renders `scene` into `frame` (linear radiance before exposure, RGB, rows top to bottom;

@@ -20,10 +20,10 @@ constexpr float kPi = 3.14159265358979f;
 // The form under the cloth, and how the cloth hangs from it (metres).
 constexpr glm::vec3 kFormCentre{0.0f, 0.08f, 0.0f};
 constexpr float kFormRadius = 0.55f;
-constexpr float kClearance = 0.015f;  // cloth thickness above the form
-constexpr float kContact = 0.30f;     // radius where the cloth leaves the form
-constexpr float kSettle = 0.98f;      // radius where it reaches the ground
-constexpr float kGroundRest = 0.004f; // height of cloth lying on the ground
+constexpr float kClearance = 0.015f;   // cloth thickness above the form
+constexpr float kContact = 0.30f;      // radius where the cloth leaves the form
+constexpr float kSettle = 0.98f;       // radius where it reaches the ground
+constexpr float kGroundRest = 0.004f;  // height of cloth lying on the ground
 
 float smoothstep(float e0, float e1, float x) {
     const float t = std::clamp((x - e0) / (e1 - e0), 0.0f, 1.0f);
@@ -81,9 +81,12 @@ Mesh make_cloth(int quads) {
     // Normals of the height field by central differences (one-sided at the border).
     for (int j = 0; j <= n; ++j) {
         for (int i = 0; i <= n; ++i) {
-            const int i0 = std::max(i - 1, 0), i1 = std::min(i + 1, n), j0 = std::max(j - 1, 0), j1 = std::min(j + 1, n);
-            const float dhdx = (height[static_cast<size_t>(j) * row + i1] - height[static_cast<size_t>(j) * row + i0]) / (step * (i1 - i0));
-            const float dhdz = (height[static_cast<size_t>(j1) * row + i] - height[static_cast<size_t>(j0) * row + i]) / (step * (j1 - j0));
+            const int i0 = std::max(i - 1, 0), i1 = std::min(i + 1, n), j0 = std::max(j - 1, 0),
+                      j1 = std::min(j + 1, n);
+            const float dhdx = (height[static_cast<size_t>(j) * row + i1] - height[static_cast<size_t>(j) * row + i0]) /
+                               (step * (i1 - i0));
+            const float dhdz = (height[static_cast<size_t>(j1) * row + i] - height[static_cast<size_t>(j0) * row + i]) /
+                               (step * (j1 - j0));
             mesh.normals[static_cast<size_t>(j) * row + i] = glm::normalize(glm::vec3(-dhdx, 1.0f, -dhdz));
         }
     }
@@ -91,7 +94,8 @@ Mesh make_cloth(int quads) {
     mesh.indices.reserve(static_cast<size_t>(n) * n * 6);
     for (int j = 0; j < n; ++j) {
         for (int i = 0; i < n; ++i) {
-            const uint32_t a = static_cast<uint32_t>(j * row + i), b = a + 1, c = a + static_cast<uint32_t>(row), d = c + 1;
+            const uint32_t a = static_cast<uint32_t>(j * row + i), b = a + 1, c = a + static_cast<uint32_t>(row),
+                           d = c + 1;
             mesh.indices.insert(mesh.indices.end(), {a, c, b, b, c, d});
         }
     }
@@ -115,7 +119,8 @@ Mesh make_form() {
     const uint32_t row = segments + 1;
     for (int j = 0; j < rings; ++j) {
         for (int i = 0; i < segments; ++i) {
-            const uint32_t a = static_cast<uint32_t>(j) * row + static_cast<uint32_t>(i), b = a + 1, c = a + row, d = c + 1;
+            const uint32_t a = static_cast<uint32_t>(j) * row + static_cast<uint32_t>(i), b = a + 1, c = a + row,
+                           d = c + 1;
             // Outward-facing counter-clockwise order with this parametrisation; the pole rows
             // lose their zero-area half.
             if (j != 0) mesh.indices.insert(mesh.indices.end(), {a, b, c});
@@ -140,7 +145,8 @@ Mesh make_ground() {
 
 Scene make_default_scene(int cloth_quads) {
     if (cloth_quads < 1 || cloth_quads > kMaxClothQuads)
-        fail("--grid " + std::to_string(cloth_quads) + ": the cloth grid must have 1.." + std::to_string(kMaxClothQuads) + " quads a side");
+        fail("--grid " + std::to_string(cloth_quads) + ": the cloth grid must have 1.." +
+             std::to_string(kMaxClothQuads) + " quads a side");
     Scene scene;
     scene.source = "<built-in>";
 

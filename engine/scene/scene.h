@@ -26,7 +26,7 @@ struct Material {
     float metallic = 0.0f;              // read for the record; the spec's BRDF is dielectric
     float specular = 0.5f;              // S of dry materials (spec 2.3: S = 0.5, F0 = 0.04)
     bool double_sided = false;
-    bool wet = false;                   // material.extras.wet_cloth present
+    bool wet = false;  // material.extras.wet_cloth present
     WetParams wet_params;
 };
 
@@ -56,12 +56,12 @@ struct Instance {
 glm::dmat3 normal_matrix(const glm::mat4& world);
 
 struct Camera {
-    bool present = false;      // false: frame the scene bounds (frame_scene_bounds)
-    glm::mat4 world{1.0f};     // camera -> world (the node's world matrix)
-    float yfov = 0.75f;        // radians
+    bool present = false;   // false: frame the scene bounds (frame_scene_bounds)
+    glm::mat4 world{1.0f};  // camera -> world (the node's world matrix)
+    float yfov = 0.75f;     // radians
     float znear = 0.05f;
-    float zfar = 0.0f;         // 0: infinite projection
-    float aspect = 0.0f;       // 0: take it from the image size
+    float zfar = 0.0f;    // 0: infinite projection
+    float aspect = 0.0f;  // 0: take it from the image size
 };
 
 struct DirectionalLight {

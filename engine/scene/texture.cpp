@@ -70,7 +70,8 @@ Texture::Level halve(const Texture::Level& src) {
         const Taps& t = ty[static_cast<size_t>(y)];
         for (int x = 0; x < dst.width; ++x) {
             glm::vec4 sum(0.0f);
-            for (int k = 0; k < t.count; ++k) sum += t.weight[k] * rows[static_cast<size_t>(t.first + k) * dst.width + x];
+            for (int k = 0; k < t.count; ++k)
+                sum += t.weight[k] * rows[static_cast<size_t>(t.first + k) * dst.width + x];
             dst.texels[static_cast<size_t>(y) * dst.width + x] = sum;
         }
     }

@@ -27,7 +27,7 @@ struct Texture {
 struct TextureRef {
     int texture = -1;  // index into Scene::textures; -1 = none
     WrapMode wrap_s = WrapMode::Repeat, wrap_t = WrapMode::Repeat;
-    bool nearest = false;  // glTF NEAREST mag/min filters: point sampling, level 0
+    bool nearest = false;       // glTF NEAREST mag/min filters: point sampling, level 0
     glm::mat3 transform{1.0f};  // KHR_texture_transform as a 3x3 on (u, v, 1)
 };
 

@@ -46,8 +46,8 @@ int main(int argc, char** argv) {
     bool use_double = false;
     for (int i = 1; i < argc; ++i) {
         std::string_view a = argv[i];
-        if (a == "--precision" && i + 1 < argc && (std::string_view(argv[i + 1]) == "float" ||
-                                                   std::string_view(argv[i + 1]) == "double")) {
+        if (a == "--precision" && i + 1 < argc &&
+            (std::string_view(argv[i + 1]) == "float" || std::string_view(argv[i + 1]) == "double")) {
             use_double = std::string_view(argv[++i]) == "double";
         } else {
             fail("usage: material_consumer [--precision float|double] < points.csv");
@@ -82,8 +82,8 @@ int main(int argc, char** argv) {
             const float wf = wc::mask_threshold(frame.time, mf, sf);
             D = Df, moving = mf, stat = sf, w = wf, M = wc::mask_M(Df, wf);
         }
-        std::printf("%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g\n", q[0], q[1], q[2], q[3], q[4],
-                    q[5], noise, D, moving, stat, w, M);
+        std::printf("%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g\n", q[0], q[1], q[2], q[3], q[4], q[5],
+                    noise, D, moving, stat, w, M);
     }
     return 0;
 }

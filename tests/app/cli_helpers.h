@@ -135,9 +135,7 @@ inline std::string scratch_dir(const std::string& tag) {
     return registry.dirs.back();
 }
 
-inline std::string in_dir(const std::string& dir, const std::string& name) {
-    return (fs::path(dir) / name).string();
-}
+inline std::string in_dir(const std::string& dir, const std::string& name) { return (fs::path(dir) / name).string(); }
 
 // Names in a folder (hidden ones included), sorted; empty when the folder does not exist.
 inline std::vector<std::string> entries(const std::string& dir) {

@@ -200,11 +200,10 @@ TEST_CASE("render --wet all makes the bench ground wet too") {
     std::string dir = scratch_dir("cli-wet"), bad_dir = scratch_dir("cli-wetbad");
     std::string cloth = in_dir(dir, "cloth.png"), all = in_dir(dir, "all.png"), ground = in_dir(dir, "ground.png");
     std::string common = "render " + q(bench()) + " --size 96x54 --mode wetmask --out ";
-    std::vector<Result> runs =
-        app_batch({{common + q(cloth), ""},
-                   {common + q(all) + " --wet all", ""},
-                   {common + q(ground) + " --wet ground", ""},
-                   {common + q(in_dir(bad_dir, "o.png")) + " --wet nosuchmaterial", ""}});
+    std::vector<Result> runs = app_batch({{common + q(cloth), ""},
+                                          {common + q(all) + " --wet all", ""},
+                                          {common + q(ground) + " --wet ground", ""},
+                                          {common + q(in_dir(bad_dir, "o.png")) + " --wet nosuchmaterial", ""}});
     INFO(runs[0].out << runs[1].out << runs[2].out);
     REQUIRE(runs[0].code == 0);
     REQUIRE(runs[1].code == 0);
@@ -304,8 +303,8 @@ TEST_CASE("render refuses bad input with one line naming the problem and writes 
         dirs.push_back(scratch_dir("cli-bad"));
         // A size of the case's own, else a small one (a second --size would be refused anyway).
         std::string size = c.args.rfind("--size", 0) == 0 ? "" : "--size 16x16 ";
-        commands.push_back({"render " + size + c.args + " --out " + q(in_dir(dirs.back(), "o.png")) +
-                                " --linear-out " + q(in_dir(dirs.back(), "o.exr")),
+        commands.push_back({"render " + size + c.args + " --out " + q(in_dir(dirs.back(), "o.png")) + " --linear-out " +
+                                q(in_dir(dirs.back(), "o.exr")),
                             ""});
     }
     std::vector<Result> results = app_batch(commands);
@@ -365,7 +364,8 @@ TEST_CASE("animate refuses bad input with one line naming the problem and writes
     }
     std::string dir = scratch_dir("cli-animout");
     write_file(in_dir(dir, "blocker"), "");
-    commands.push_back({"animate --size 16x16 --from 0 --to 1 --frames 2 --out-dir " + q(in_dir(dir, "blocker/sub")), ""});
+    commands.push_back(
+        {"animate --size 16x16 --from 0 --to 1 --frames 2 --out-dir " + q(in_dir(dir, "blocker/sub")), ""});
     std::vector<Result> results = app_batch(commands);
     for (size_t i = 0; i < cases.size(); ++i) {
         INFO("wetcloth " << commands[i].args);
@@ -383,7 +383,8 @@ TEST_CASE("animate refuses bad input with one line naming the problem and writes
 // animate
 
 TEST_CASE("animate writes frame_NNNN.png for the range and sharding gives the same frames") {
-    std::string full = scratch_dir("cli-anim-full"), shard = scratch_dir("cli-anim-shard"), ref = scratch_dir("cli-anim-ref");
+    std::string full = scratch_dir("cli-anim-full"), shard = scratch_dir("cli-anim-shard"),
+                ref = scratch_dir("cli-anim-ref");
     std::string common = "animate --size 48x27 --from 0 --to 0.6 --frames 4 --out-dir ";
     std::string single = in_dir(ref, "render_t0.png");
     std::vector<Result> runs = app_batch({{common + q(full), ""},
@@ -462,8 +463,7 @@ const EvalRuns& eval_runs() {
         std::uniform_int_distribution<int> uvi(-4 * 1024, 4 * 1024), xyzi(-4 * 256, 4 * 256), ti(0, 1000 * 256);
         for (size_t i = 0; i < kCountRandom; ++i) {
             std::snprintf(line, sizeof line, "%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n", uvi(rng) / 1024.0,
-                          uvi(rng) / 1024.0, xyzi(rng) / 256.0, xyzi(rng) / 256.0, xyzi(rng) / 256.0,
-                          ti(rng) / 256.0);
+                          uvi(rng) / 1024.0, xyzi(rng) / 256.0, xyzi(rng) / 256.0, xyzi(rng) / 256.0, ti(rng) / 256.0);
             text += line;
         }
         e.input = csv_file(scratch_dir("cli-eval"), "points.csv", text);
@@ -498,7 +498,8 @@ TEST_CASE("eval prints the exact header and the reference noise value") {
         CHECK(nonempty_lines(r->out).size() == kRows + 1);
     }
     Csv f = eval_csv(e.single), d = eval_csv(e.twice);
-    CHECK(f.header == std::vector<std::string>{"u", "v", "x", "y", "z", "t", "noise3", "D", "moving", "static", "w", "M"});
+    CHECK(f.header ==
+          std::vector<std::string>{"u", "v", "x", "y", "z", "t", "noise3", "D", "moving", "static", "w", "M"});
     CHECK(d.header == f.header);
     for (const Csv* csv : {&f, &d}) {
         const auto& row = csv->rows[kRowReference];
@@ -573,7 +574,7 @@ TEST_CASE("eval float and double agree on random rows") {
             worst[k] = std::max(worst[k], std::abs(num(f.rows[i][k]) - num(d.rows[i][k])));
     }
     INFO("largest |float - double|: noise3 " << worst[kNoise] << ", D " << worst[kD] << ", moving " << worst[kMoving]
-                                              << ", static " << worst[kStatic]);
+                                             << ", static " << worst[kStatic]);
     CHECK(worst[kNoise] <= 2e-6);
     CHECK(worst[kD] <= 2e-6);
     CHECK(worst[kMoving] <= 2e-6);
@@ -583,8 +584,7 @@ TEST_CASE("eval float and double agree on random rows") {
 
 TEST_CASE("eval --set reaches the mask") {
     const EvalRuns& e = eval_runs();
-    std::vector<Result> runs = app_batch({{"eval --set mask_frequency=1", e.input},
-                                          {"eval --set beta=3", e.input}});
+    std::vector<Result> runs = app_batch({{"eval --set mask_frequency=1", e.input}, {"eval --set beta=3", e.input}});
     Csv a = eval_csv(e.single), b = eval_csv(runs[0]);
     size_t row = kRowT2;  // 0.3,0.6,1,2,3,2
     CHECK(a.rows[row][0] == "0.3");

@@ -86,8 +86,13 @@ TEST_CASE("bake-probe and probe mode refuse bad input with one line naming the f
     });
     // (The engine tests cover unreadable images and every broken-folder case.)
     const std::vector<std::vector<std::string>> needles = {
-        {missing}, {missing}, {"no-such-dir", "no such folder"}, {"probes.json"},
-        {"--probe-size 3"}, {"--env", "--mode probe"}, {"--probe", "--probe-size"},
+        {missing},
+        {missing},
+        {"no-such-dir", "no such folder"},
+        {"probes.json"},
+        {"--probe-size 3"},
+        {"--env", "--mode probe"},
+        {"--probe", "--probe-size"},
     };
     for (size_t i = 0; i < r.size(); ++i) {
         INFO("command " << i);

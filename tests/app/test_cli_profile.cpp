@@ -29,10 +29,12 @@ TEST_CASE("cli profile: the built-in scene writes report.json heatmap.png and bl
     const std::string dir = scratch_dir("profile"), out = in_dir(dir, "out");
     const std::string a = small_device(dir, "tiny-a", 64), b = small_device(dir, "tiny-b", 1);
     std::vector<Result> r = app_batch({
-        {"profile --size 160x96 --grid 24 --frames 2 --threads 2 --out " + q(out) + " --device " + q(a) +
-         " --device " + q(b), ""},
+        {"profile --size 160x96 --grid 24 --frames 2 --threads 2 --out " + q(out) + " --device " + q(a) + " --device " +
+             q(b),
+         ""},
         {"profile --size 64x48 --grid 8 --frames 1 --out " + q(in_dir(dir, "bad")) + " --device " +
-         q(in_dir(dir, "missing.json")), ""},
+             q(in_dir(dir, "missing.json")),
+         ""},
         {"profile --mode probe --probe-size 8 --size 96x64 --grid 16 --frames 1 --out " + q(in_dir(dir, "probe")) +
              " --device " + q(b),
          ""},

@@ -98,9 +98,7 @@ TEST_CASE("render with only --linear-out names the file it wrote") {
 // apps/main.cpp: with require_subcommand(1) an unknown command word got CLI11's
 // "A subcommand is required", which did not name the word the user typed:
 //   wetcloth paint   -> "wetcloth: A subcommand is required (see --help)"
-TEST_CASE("an unknown command is named in the error") {
-    check_one_line_failure(app("paint --size 16x16"), {"paint"});
-}
+TEST_CASE("an unknown command is named in the error") { check_one_line_failure(app("paint --size 16x16"), {"paint"}); }
 
 // apps/commands.cpp parse_csv_numbers: std::getline(s, field, ',') never yields the empty field
 // after a trailing comma, so a 7-field row whose 7th field is empty was taken as 6 numbers:

@@ -112,7 +112,8 @@ int main() {
     std::printf("ref mask_D(0.3,0.6) %.9g\n", double(wc::mask_D(params, glm::vec2(0.3f, 0.6f))));
     std::printf("ref moving_term(t=1.25,p=(0.1,0.2,0.3)) %.9g\n",
                 double(wc::moving_term(params, frame, glm::vec3(0.1f, 0.2f, 0.3f))));
-    std::printf("ref static_term(p=(0.1,0.2,0.3)) %.9g\n", double(wc::static_term(params, glm::vec3(0.1f, 0.2f, 0.3f))));
+    std::printf("ref static_term(p=(0.1,0.2,0.3)) %.9g\n",
+                double(wc::static_term(params, glm::vec3(0.1f, 0.2f, 0.3f))));
 
     std::vector<float> noise_ref(kN), noise_simd(kN);
     wc::noise3_batch_reference(p.px.data(), p.vx.data(), p.pz.data(), noise_ref.data(), kN);
@@ -122,7 +123,8 @@ int main() {
     wc::shade_dry_batch_reference(dry, light, p.inputs(), dry_ref.outputs());
     std::printf("ref shade_wet_batch %016" PRIx64 " mask %016" PRIx64 "\n", wet_ref.hash(), digest(wet_ref.m));
     std::printf("ref shade_dry_batch %016" PRIx64 "\n", dry_ref.hash());
-    std::printf("ref shade_wet rgb[0] %.9g %.9g %.9g\n", double(wet_ref.r[0]), double(wet_ref.g[0]), double(wet_ref.b[0]));
+    std::printf("ref shade_wet rgb[0] %.9g %.9g %.9g\n", double(wet_ref.r[0]), double(wet_ref.g[0]),
+                double(wet_ref.b[0]));
 
     // Each target: noise and dry shading bit-exact; wet shading bit-exact given the
     // reference's mask (the mask kernels may differ from the reference on print edges).

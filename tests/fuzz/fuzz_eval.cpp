@@ -37,7 +37,8 @@ void run(const std::string& text, const std::vector<std::string>& set, const cha
         wc::app::run_eval(options);
     } catch (const wc::Error& e) {
         ok = false;
-        if (std::string(e.what()).find('\n') != std::string::npos) finding(std::string("error of several lines: ") + e.what());
+        if (std::string(e.what()).find('\n') != std::string::npos)
+            finding(std::string("error of several lines: ") + e.what());
     }
     std::fflush(capture);
     stdout = saved_out;
@@ -48,7 +49,8 @@ void run(const std::string& text, const std::vector<std::string>& set, const cha
     if (!ok) return;
     if (out.rfind("u,v,x,y,z,t,noise3,D,moving,static,w,M\n", 0) != 0) finding("output without the header");
     for (const char* bad : {"nan", "inf", "NAN", "INF"})
-        if (out.find(bad) != std::string::npos) finding(std::string("non-finite output (") + precision + "): " + out.substr(0, 400));
+        if (out.find(bad) != std::string::npos)
+            finding(std::string("non-finite output (") + precision + "): " + out.substr(0, 400));
 }
 
 }  // namespace

@@ -104,7 +104,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     // D_GGX <= 1.07 / (pi a^2) (its peak, with the float rounding of a^2 - 1 at the alpha floor),
     // V n.l <= 0.5 / a, F <= 1 (README "Clamps of the model").
     const double lobe = 1.07 / (3.14159265358979 * a * a) * (0.5 / a);
-    const double bound = (irradiance * (p.k_d / 3.14159265358979 + p.k_s * lobe) + lighting.ambient_radiance.x) * (1.0 + 1e-5);
+    const double bound =
+        (irradiance * (p.k_d / 3.14159265358979 + p.k_s * lobe) + lighting.ambient_radiance.x) * (1.0 + 1e-5);
     const auto check = [&](const char* kernel) {
         for (size_t k = 0; k < n; ++k) {
             const float c[3] = {outr[k], outg[k], outb[k]};
@@ -112,7 +113,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
                 if (!(std::isfinite(x) && x >= 0.0f && x <= bound))
                     finding(std::string(kernel) + ": radiance " + std::to_string(x) + " at point " + std::to_string(k) +
                             " (bound " + std::to_string(bound) + ")");
-            if (!(mask[k] >= 0.0f && mask[k] <= 1.0f)) finding(std::string(kernel) + ": M = " + std::to_string(mask[k]));
+            if (!(mask[k] >= 0.0f && mask[k] <= 1.0f))
+                finding(std::string(kernel) + ": M = " + std::to_string(mask[k]));
         }
     };
     wc::shade_wet_batch_reference(p, wc::make_wet_frame(p, t), lighting, in, out);

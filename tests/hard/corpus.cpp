@@ -68,7 +68,8 @@ struct Doc {
                {"scene", 0},
                {"scenes", {{{"nodes", {0}}}}},
                {"nodes", {{{"mesh", 0}, {"name", "tri"}}}},
-               {"materials", {{{"name", "cotton"}, {"pbrMetallicRoughness", {{"baseColorFactor", {0.5, 0.5, 0.5, 1.0}}}}}}},
+               {"materials",
+                {{{"name", "cotton"}, {"pbrMetallicRoughness", {{"baseColorFactor", {0.5, 0.5, 0.5, 1.0}}}}}}},
                {"accessors", json::array()},
                {"bufferViews", json::array()}};
         const int pos = add<float>({0, 0, 0, 1, 0, 0, 0, 1, 0}, kFloat, "VEC3");
@@ -76,9 +77,10 @@ struct Doc {
         const int uv = add<float>({0, 0, 1, 0, 0, 1}, kFloat, "VEC2");
         const int idx = add<uint16_t>({0, 1, 2}, kU16, "SCALAR");
         doc["meshes"] = {{{"name", "tri"},
-                          {"primitives", {{{"attributes", {{"POSITION", pos}, {"NORMAL", nrm}, {"TEXCOORD_0", uv}}},
-                                           {"indices", idx},
-                                           {"material", 0}}}}}};
+                          {"primitives",
+                           {{{"attributes", {{"POSITION", pos}, {"NORMAL", nrm}, {"TEXCOORD_0", uv}}},
+                             {"indices", idx},
+                             {"material", 0}}}}}};
     }
 
     static int components(const std::string& type) {
@@ -130,7 +132,8 @@ struct Doc {
     std::string inline_text() const {
         json d = doc;
         if (!d.contains("buffers"))
-            d["buffers"] = {{{"uri", "data:application/octet-stream;base64," + base64(bin)}, {"byteLength", bin.size()}}};
+            d["buffers"] = {
+                {{"uri", "data:application/octet-stream;base64," + base64(bin)}, {"byteLength", bin.size()}}};
         return d.dump();
     }
 
@@ -164,7 +167,8 @@ void patch_le32(std::vector<unsigned char>& b, size_t offset, uint32_t v) {
     for (int k = 0; k < 4; ++k) b[offset + size_t(k)] = uint8_t(v >> (8 * k));
 }
 uint32_t read_le32(const std::vector<unsigned char>& b, size_t offset) {
-    return uint32_t(b[offset]) | uint32_t(b[offset + 1]) << 8 | uint32_t(b[offset + 2]) << 16 | uint32_t(b[offset + 3]) << 24;
+    return uint32_t(b[offset]) | uint32_t(b[offset + 1]) << 8 | uint32_t(b[offset + 2]) << 16 |
+           uint32_t(b[offset + 3]) << 24;
 }
 
 std::vector<unsigned char> small_png() {
@@ -191,30 +195,41 @@ struct Table {
         cases.push_back(Case{name, what, scene, std::move(files), std::move(fragments)});
     }
     // A case whose scene is `text` as one .gltf file.
-    void text(const std::string& name, const std::string& what, const std::string& text, std::vector<std::string> fragments) {
+    void text(const std::string& name, const std::string& what, const std::string& text,
+              std::vector<std::string> fragments) {
         raw(name, what, "scene.gltf", {{"scene.gltf", bytes_of(text)}}, std::move(fragments));
     }
     // A case from a modified base document written as one .glb.
-    void glb(const std::string& name, const std::string& what, const std::function<void(std::vector<unsigned char>&)>& edit,
-             std::vector<std::string> fragments) {
+    void glb(const std::string& name, const std::string& what,
+             const std::function<void(std::vector<unsigned char>&)>& edit, std::vector<std::string> fragments) {
         std::vector<unsigned char> b = Doc().glb();
         edit(b);
         raw(name, what, "scene.glb", {{"scene.glb", b}}, std::move(fragments));
     }
     // A buffer URI case: the base document with buffer 0's uri replaced.
-    void buffer_uri(const std::string& name, const std::string& uri, std::vector<std::string> fragments, std::vector<File> extra = {}) {
-        doc(name, "buffer uri '" + uri + "'",
-            [&](Doc& d) { d.doc["buffers"] = {{{"uri", uri}, {"byteLength", d.bin.size()}}}; }, std::move(fragments),
-            std::move(extra));
+    void buffer_uri(const std::string& name, const std::string& uri, std::vector<std::string> fragments,
+                    std::vector<File> extra = {}) {
+        doc(
+            name, "buffer uri '" + uri + "'",
+            [&](Doc& d) {
+                d.doc["buffers"] = {{{"uri", uri}, {"byteLength", d.bin.size()}}};
+            },
+            std::move(fragments), std::move(extra));
     }
     // An image URI case: material 0 samples image 0 at `uri`.
-    void image_uri(const std::string& name, const std::string& uri, std::vector<std::string> fragments, std::vector<File> extra = {}) {
-        doc(name, "image uri '" + uri + "'", [&](Doc& d) { d.texture(uri); }, std::move(fragments), std::move(extra));
+    void image_uri(const std::string& name, const std::string& uri, std::vector<std::string> fragments,
+                   std::vector<File> extra = {}) {
+        doc(
+            name, "image uri '" + uri + "'", [&](Doc& d) { d.texture(uri); }, std::move(fragments), std::move(extra));
     }
     // A wet_cloth value case.
     void wet(const std::string& name, const json& wet_cloth, std::vector<std::string> fragments) {
-        doc(name, "extras.wet_cloth " + wet_cloth.dump(),
-            [&](Doc& d) { d.doc["materials"][0]["extras"] = {{"wet_cloth", wet_cloth}}; }, std::move(fragments));
+        doc(
+            name, "extras.wet_cloth " + wet_cloth.dump(),
+            [&](Doc& d) {
+                d.doc["materials"][0]["extras"] = {{"wet_cloth", wet_cloth}};
+            },
+            std::move(fragments));
     }
 };
 
@@ -278,8 +293,8 @@ std::vector<Case> hostile_cases() {
         Doc d;
         std::vector<File> files = d.files("scene");
         files[1].bytes.resize(keep);
-        t.raw("bin_truncated_to_" + std::to_string(keep), "scene.bin cut to " + std::to_string(keep) + " bytes", "scene.gltf", files,
-              {"scene.bin"});
+        t.raw("bin_truncated_to_" + std::to_string(keep), "scene.bin cut to " + std::to_string(keep) + " bytes",
+              "scene.gltf", files, {"scene.bin"});
     }
     {
         Doc d;
@@ -288,67 +303,106 @@ std::vector<Case> hostile_cases() {
         t.raw("bin_missing", "scene.bin does not exist", "scene.gltf", files, {"scene.bin"});
     }
     t.doc("buffer_byte_length_huge", "buffer byteLength 2^31 - 1 with a 84-byte file",
-          [](Doc& d) { d.doc["buffers"] = {{{"uri", "scene.bin"}, {"byteLength", 2147483647}}}; }, {"buffer"});
-    t.doc("buffer_byte_length_negative", "buffer byteLength -1", [](Doc& d) { d.doc["buffers"] = {{{"uri", "scene.bin"}, {"byteLength", -1}}}; },
+          [](Doc& d) {
+              d.doc["buffers"] = {{{"uri", "scene.bin"}, {"byteLength", 2147483647}}};
+          },
+          {"buffer"});
+    t.doc("buffer_byte_length_negative", "buffer byteLength -1",
+          [](Doc& d) {
+              d.doc["buffers"] = {{{"uri", "scene.bin"}, {"byteLength", -1}}};
+          },
           {"byteLength"});
     t.doc("buffer_without_uri", "a .gltf buffer without uri (only a GLB may have one)",
-          [](Doc& d) { d.doc["buffers"] = {{{"byteLength", d.bin.size()}}}; }, {"buffer"});
+          [](Doc& d) {
+              d.doc["buffers"] = {{{"byteLength", d.bin.size()}}};
+          },
+          {"buffer"});
     t.buffer_uri("data_uri_bad_base64", "data:application/octet-stream;base64,@@@@!!!!", {"decode"});
-    t.buffer_uri("data_uri_short", "data:application/octet-stream;base64," + base64(std::vector<unsigned char>(12, 0)), {"decode"});
+    t.buffer_uri("data_uri_short", "data:application/octet-stream;base64," + base64(std::vector<unsigned char>(12, 0)),
+                 {"decode"});
     t.buffer_uri("data_uri_not_base64", "data:,hello", {"buffer 0", "base64"});
     t.buffer_uri("data_uri_unknown_type", "data:model/x;base64,AAAA", {"buffer 0", "base64"});
     t.image_uri("image_data_uri_not_base64", "data:image/png,abc", {"image 0", "base64"});
     t.doc("buffer_view_offset_huge", "bufferView byteOffset 2^31 - 1",
           [](Doc& d) { d.doc["bufferViews"][0]["byteOffset"] = 2147483647; }, {"bufferView 0", "outside buffer 0"});
-    t.doc("buffer_view_buffer_missing", "bufferView refers to buffer 3", [](Doc& d) { d.doc["bufferViews"][0]["buffer"] = 3; },
-          {"bufferView 0", "buffer 3"});
-    t.doc("buffer_view_length_string", "bufferView byteLength \"36\"", [](Doc& d) { d.doc["bufferViews"][0]["byteLength"] = "36"; },
-          {"bufferView 0", "byteLength"});
+    t.doc("buffer_view_buffer_missing", "bufferView refers to buffer 3",
+          [](Doc& d) { d.doc["bufferViews"][0]["buffer"] = 3; }, {"bufferView 0", "buffer 3"});
+    t.doc("buffer_view_length_string", "bufferView byteLength \"36\"",
+          [](Doc& d) { d.doc["bufferViews"][0]["byteLength"] = "36"; }, {"bufferView 0", "byteLength"});
     for (int stride : {5, 13, 256}) {
-        t.doc("buffer_view_stride_" + std::to_string(stride), "POSITION bufferView byteStride " + std::to_string(stride),
+        t.doc("buffer_view_stride_" + std::to_string(stride),
+              "POSITION bufferView byteStride " + std::to_string(stride),
               [stride](Doc& d) { d.doc["bufferViews"][0]["byteStride"] = stride; }, {"byteStride"});
     }
 
     // ---- accessors -----------------------------------------------------------------------
-    t.doc("accessor_count_int_max", "POSITION count 2^31 - 1", [](Doc& d) { d.accessor(0)["count"] = 2147483647; }, {"accessor 0", "limit"});
+    t.doc("accessor_count_int_max", "POSITION count 2^31 - 1", [](Doc& d) { d.accessor(0)["count"] = 2147483647; },
+          {"accessor 0", "limit"});
     t.doc("accessor_count_negative", "POSITION count -1", [](Doc& d) { d.accessor(0)["count"] = -1; }, {"count"});
     t.doc("accessor_count_fraction", "POSITION count 2.5", [](Doc& d) { d.accessor(0)["count"] = 2.5; }, {"count"});
-    t.doc("accessor_count_zero", "POSITION count 0", [](Doc& d) { d.accessor(0)["count"] = 0; }, {"accessor 0", "count 0"});
+    t.doc("accessor_count_zero", "POSITION count 0", [](Doc& d) { d.accessor(0)["count"] = 0; },
+          {"accessor 0", "count 0"});
     t.doc("accessor_offset_past_view", "POSITION byteOffset 1000", [](Doc& d) { d.accessor(0)["byteOffset"] = 1000; },
           {"accessor 0", "past the end"});
-    t.doc("accessor_view_missing", "POSITION bufferView 9", [](Doc& d) { d.accessor(0)["bufferView"] = 9; }, {"bufferView 9"});
-    t.doc("accessor_component_unknown", "POSITION componentType 9999", [](Doc& d) { d.accessor(0)["componentType"] = 9999; },
-          {"componentType", "9999"});
-    t.doc("accessor_type_unknown", "POSITION type VEC7", [](Doc& d) { d.accessor(0)["type"] = "VEC7"; }, {"type", "VEC7"});
+    t.doc("accessor_view_missing", "POSITION bufferView 9", [](Doc& d) { d.accessor(0)["bufferView"] = 9; },
+          {"bufferView 9"});
+    t.doc("accessor_component_unknown", "POSITION componentType 9999",
+          [](Doc& d) { d.accessor(0)["componentType"] = 9999; }, {"componentType", "9999"});
+    t.doc("accessor_type_unknown", "POSITION type VEC7", [](Doc& d) { d.accessor(0)["type"] = "VEC7"; },
+          {"type", "VEC7"});
     t.doc("accessor_sparse", "sparse POSITION",
           [](Doc& d) {
-              d.accessor(0)["sparse"] = {{"count", 1}, {"indices", {{"bufferView", 3}, {"componentType", kU16}}}, {"values", {{"bufferView", 0}}}};
+              d.accessor(0)["sparse"] = {{"count", 1},
+                                         {"indices", {{"bufferView", 3}, {"componentType", kU16}}},
+                                         {"values", {{"bufferView", 0}}}};
           },
           {"sparse"});
     t.doc("attribute_missing_accessor", "NORMAL refers to accessor 42",
           [](Doc& d) { d.primitive()["attributes"]["NORMAL"] = 42; }, {"accessor 42"});
     t.doc("normal_unsigned_byte", "NORMAL as normalized UNSIGNED_BYTE",
-          [](Doc& d) { d.primitive()["attributes"]["NORMAL"] = d.add<uint8_t>({0, 0, 255, 0, 0, 255, 0, 0, 255}, kU8, "VEC3", true); },
+          [](Doc& d) {
+              d.primitive()["attributes"]["NORMAL"] =
+                  d.add<uint8_t>({0, 0, 255, 0, 0, 255, 0, 0, 255}, kU8, "VEC3", true);
+          },
           {"NORMAL", "component type"});
     t.doc("texcoord_not_normalized", "TEXCOORD_0 as UNSIGNED_BYTE without normalized",
-          [](Doc& d) { d.primitive()["attributes"]["TEXCOORD_0"] = d.add<uint8_t>({0, 0, 1, 0, 0, 1}, kU8, "VEC2"); },
+          [](Doc& d) {
+              d.primitive()["attributes"]["TEXCOORD_0"] = d.add<uint8_t>({0, 0, 1, 0, 0, 1}, kU8, "VEC2");
+          },
           {"TEXCOORD_0", "not normalized"});
     t.doc("indices_float", "indices of component type FLOAT",
-          [](Doc& d) { d.primitive()["indices"] = d.add<float>({0, 1, 2}, kFloat, "SCALAR"); }, {"indices", "FLOAT"});
+          [](Doc& d) {
+              d.primitive()["indices"] = d.add<float>({0, 1, 2}, kFloat, "SCALAR");
+          },
+          {"indices", "FLOAT"});
     t.doc("indices_signed_byte", "indices of component type BYTE",
-          [](Doc& d) { d.primitive()["indices"] = d.add<int8_t>({0, 1, 2}, kByte, "SCALAR"); }, {"indices", "BYTE"});
-    t.doc("indices_vec3", "indices of type VEC3", [](Doc& d) { d.primitive()["indices"] = d.add<uint16_t>({0, 1, 2}, kU16, "VEC3"); },
+          [](Doc& d) {
+              d.primitive()["indices"] = d.add<int8_t>({0, 1, 2}, kByte, "SCALAR");
+          },
+          {"indices", "BYTE"});
+    t.doc("indices_vec3", "indices of type VEC3",
+          [](Doc& d) {
+              d.primitive()["indices"] = d.add<uint16_t>({0, 1, 2}, kU16, "VEC3");
+          },
           {"indices", "VEC3"});
-    t.doc("indices_without_view", "indices accessor without bufferView", [](Doc& d) { d.accessor(3).erase("bufferView"); },
-          {"indices", "bufferView"});
+    t.doc("indices_without_view", "indices accessor without bufferView",
+          [](Doc& d) { d.accessor(3).erase("bufferView"); }, {"indices", "bufferView"});
 
     // ---- index values --------------------------------------------------------------------
     t.doc("index_u16_max", "index 65535 with 3 vertices",
-          [](Doc& d) { d.primitive()["indices"] = d.add<uint16_t>({0, 1, 65535}, kU16, "SCALAR"); }, {"index 65535", "vertex count 3"});
+          [](Doc& d) {
+              d.primitive()["indices"] = d.add<uint16_t>({0, 1, 65535}, kU16, "SCALAR");
+          },
+          {"index 65535", "vertex count 3"});
     t.doc("index_u32_max", "index 2^32 - 1 (a restart value) with 3 vertices",
-          [](Doc& d) { d.primitive()["indices"] = d.add<uint32_t>({4294967295u, 1, 2}, kU32, "SCALAR"); },
+          [](Doc& d) {
+              d.primitive()["indices"] = d.add<uint32_t>({4294967295u, 1, 2}, kU32, "SCALAR");
+          },
           {"index 4294967295", "vertex count 3"});
-    t.doc("index_u8_past", "u8 index 3 with 3 vertices", [](Doc& d) { d.primitive()["indices"] = d.add<uint8_t>({0, 3, 2}, kU8, "SCALAR"); },
+    t.doc("index_u8_past", "u8 index 3 with 3 vertices",
+          [](Doc& d) {
+              d.primitive()["indices"] = d.add<uint8_t>({0, 3, 2}, kU8, "SCALAR");
+          },
           {"index 3"});
     t.doc("strip_index_past", "triangle strip with index 9",
           [](Doc& d) {
@@ -359,21 +413,25 @@ std::vector<Case> hostile_cases() {
 
     // ---- primitive modes -----------------------------------------------------------------
     for (int mode : {1, 2, 3}) {
-        t.doc("mode_" + std::to_string(mode) + "_only", "the only primitive has mode " + std::to_string(mode) + " (lines)",
+        t.doc("mode_" + std::to_string(mode) + "_only",
+              "the only primitive has mode " + std::to_string(mode) + " (lines)",
               [mode](Doc& d) { d.primitive()["mode"] = mode; }, {"nothing to draw"});
     }
     t.doc("mode_negative", "primitive mode -5", [](Doc& d) { d.primitive()["mode"] = -5; }, {"mode -5"});
-    t.doc("mode_string", "primitive mode \"TRIANGLES\"", [](Doc& d) { d.primitive()["mode"] = "TRIANGLES"; }, {"mode \"TRIANGLES\""});
-    t.doc("indices_string", "primitive indices \"3\"", [](Doc& d) { d.primitive()["indices"] = "3"; }, {"indices \"3\""});
-    t.doc("attribute_negative", "POSITION accessor -1", [](Doc& d) { d.primitive()["attributes"]["POSITION"] = -1; }, {"POSITION -1"});
+    t.doc("mode_string", "primitive mode \"TRIANGLES\"", [](Doc& d) { d.primitive()["mode"] = "TRIANGLES"; },
+          {"mode \"TRIANGLES\""});
+    t.doc("indices_string", "primitive indices \"3\"", [](Doc& d) { d.primitive()["indices"] = "3"; },
+          {"indices \"3\""});
+    t.doc("attribute_negative", "POSITION accessor -1", [](Doc& d) { d.primitive()["attributes"]["POSITION"] = -1; },
+          {"POSITION -1"});
     t.doc("strip_too_short", "a triangle strip of 2 indices, nothing else",
           [](Doc& d) {
               d.primitive()["mode"] = 5;
               d.primitive()["indices"] = d.add<uint16_t>({0, 1}, kU16, "SCALAR");
           },
           {"nothing to draw"});
-    t.doc("mesh_no_primitives", "mesh 0 has no primitives", [](Doc& d) { d.doc["meshes"][0]["primitives"] = json::array(); },
-          {"mesh"});
+    t.doc("mesh_no_primitives", "mesh 0 has no primitives",
+          [](Doc& d) { d.doc["meshes"][0]["primitives"] = json::array(); }, {"mesh"});
 
     // ---- textures ------------------------------------------------------------------------
     {
@@ -389,12 +447,14 @@ std::vector<Case> hostile_cases() {
         std::vector<unsigned char> tall = png_rgba(1, 1, {1, 2, 3, 4});
         tall[20] = 0x7F;  // IHDR height 0x7F000001
         t.image_uri("png_huge_height", "tall.png", {"image 0", "tall.png", "outside the limits"}, {{"tall.png", tall}});
-        t.image_uri("jpeg_header_only", "head.jpg", {"image 0", "head.jpg"}, {{"head.jpg", {0xFF, 0xD8, 0xFF, 0xE0, 0, 16, 'J', 'F', 'I', 'F', 0}}});
+        t.image_uri("jpeg_header_only", "head.jpg", {"image 0", "head.jpg"},
+                    {{"head.jpg", {0xFF, 0xD8, 0xFF, 0xE0, 0, 16, 'J', 'F', 'I', 'F', 0}}});
         t.image_uri("gif_image", "anim.gif", {"image 0", "neither a PNG nor a JPEG"},
                     {{"anim.gif", bytes_of("GIF89a\x01\x00\x01\x00\x00\x00\x00;")}});
         t.image_uri("image_empty_file", "empty.png", {"image 0", "empty.png"}, {{"empty.png", {}}});
         t.image_uri("image_is_directory", "folder", {"image 0", "is a directory"}, {{"folder/x", {1}}});
-        t.image_uri("image_fifo", "pipe.png", {"image 0", "pipe.png", "not a regular file"}, {{"pipe.png", {}, File::Kind::Fifo}});
+        t.image_uri("image_fifo", "pipe.png", {"image 0", "pipe.png", "not a regular file"},
+                    {{"pipe.png", {}, File::Kind::Fifo}});
         t.image_uri("image_dev_zero_link", "zero.png", {"image 0", "outside the scene folder"},
                     {{"zero.png", {}, File::Kind::Symlink, "/dev/zero"}});
         t.image_uri("image_link_loop", "a.png", {"image 0"},
@@ -428,7 +488,10 @@ std::vector<Case> hostile_cases() {
               },
               {"image 5"}, {{"ok.png", small_png()}});
         t.doc("texture_index_missing", "baseColorTexture index 7",
-              [](Doc& d) { d.doc["materials"][0]["pbrMetallicRoughness"]["baseColorTexture"] = {{"index", 7}}; }, {"texture 7"});
+              [](Doc& d) {
+                  d.doc["materials"][0]["pbrMetallicRoughness"]["baseColorTexture"] = {{"index", 7}};
+              },
+              {"texture 7"});
         t.doc("texture_sampler_missing", "texture 0 refers to sampler 4",
               [](Doc& d) {
                   d.texture("ok.png");
@@ -449,7 +512,8 @@ std::vector<Case> hostile_cases() {
         // 100000 nodes in one chain: refused by depth without recursing.
         Doc d;
         json nodes = json::array();
-        for (int i = 0; i < 100000; ++i) nodes.push_back(i + 1 < 100000 ? json{{"children", {i + 1}}} : json{{"mesh", 0}});
+        for (int i = 0; i < 100000; ++i)
+            nodes.push_back(i + 1 < 100000 ? json{{"children", {i + 1}}} : json{{"mesh", 0}});
         d.doc["nodes"] = nodes;
         t.raw("node_chain_100000", "a chain of 100000 nodes", "scene.gltf", d.files("scene"), {"deeper than 256"});
     }
@@ -466,41 +530,54 @@ std::vector<Case> hostile_cases() {
         // One node listing another 200000 times.
         Doc d;
         d.doc["nodes"] = {{{"children", json(std::vector<int>(200000, 1))}}, {{"mesh", 0}}};
-        t.raw("node_children_repeated", "node 0 lists node 1 200000 times", "scene.gltf", d.files("scene"), {"two parents"});
+        t.raw("node_children_repeated", "node 0 lists node 1 200000 times", "scene.gltf", d.files("scene"),
+              {"two parents"});
     }
     t.doc("node_mesh_negative", "node 0 mesh -2", [](Doc& d) { d.doc["nodes"][0]["mesh"] = -2; }, {"mesh -2"});
     t.doc("node_mesh_missing", "node 0 mesh 3", [](Doc& d) { d.doc["nodes"][0]["mesh"] = 3; }, {"mesh 3"});
     t.doc("node_child_negative", "node 0 child -1", [](Doc& d) { d.doc["nodes"][0]["children"] = {-1}; }, {"child -1"});
-    t.doc("scene_lists_node_twice", "scene 0 lists node 0 twice", [](Doc& d) { d.doc["scenes"][0]["nodes"] = {0, 0}; }, {"twice"});
+    t.doc("scene_lists_node_twice", "scene 0 lists node 0 twice",
+          [](Doc& d) {
+              d.doc["scenes"][0]["nodes"] = {0, 0};
+          },
+          {"twice"});
     t.doc("scene_lists_child", "scene 0 lists a node that has a parent",
           [](Doc& d) {
               d.doc["nodes"] = {{{"children", {1}}}, {{"mesh", 0}}};
               d.doc["scenes"][0]["nodes"] = {0, 1};
           },
           {"not a root"});
-    t.doc("scene_node_missing", "scene 0 lists node 12", [](Doc& d) { d.doc["scenes"][0]["nodes"] = {12}; }, {"node 12"});
+    t.doc("scene_node_missing", "scene 0 lists node 12", [](Doc& d) { d.doc["scenes"][0]["nodes"] = {12}; },
+          {"node 12"});
     t.doc("node_matrix_short", "node 0 matrix of 15 numbers",
           [](Doc& d) { d.doc["nodes"][0]["matrix"] = json(std::vector<double>(15, 1.0)); }, {"node 0"});
-    t.doc("node_rotation_zero", "node 0 rotation (0, 0, 0, 0)", [](Doc& d) { d.doc["nodes"][0]["rotation"] = {0, 0, 0, 0}; },
+    t.doc("node_rotation_zero", "node 0 rotation (0, 0, 0, 0)",
+          [](Doc& d) {
+              d.doc["nodes"][0]["rotation"] = {0, 0, 0, 0};
+          },
           {"node 0", "rotation"});
     t.text("number_out_of_range", "translation 1e400 (beyond double)",
            R"({"asset":{"version":"2.0"},"nodes":[{"translation":[1e400,0,0]}]})", {"invalid JSON"});
-    t.doc("skin_joint_missing", "skin 0 joint 7",
-          [](Doc& d) {
-              d.primitive()["attributes"]["JOINTS_0"] = d.add<uint8_t>({0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0}, kU8, "VEC4");
-              d.primitive()["attributes"]["WEIGHTS_0"] = d.add<float>({1, 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0}, kFloat, "VEC4");
-              d.doc["skins"] = {{{"joints", {7}}}};
-              d.doc["nodes"][0]["skin"] = 0;
-          },
-          {"skin 0", "joint"});
-    t.doc("skin_joint_value_past", "JOINTS_0 value 9 with one joint",
-          [](Doc& d) {
-              d.primitive()["attributes"]["JOINTS_0"] = d.add<uint8_t>({9, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0}, kU8, "VEC4");
-              d.primitive()["attributes"]["WEIGHTS_0"] = d.add<float>({1, 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0}, kFloat, "VEC4");
-              d.doc["skins"] = {{{"joints", {0}}}};
-              d.doc["nodes"][0]["skin"] = 0;
-          },
-          {"JOINTS_0 value 9"});
+    t.doc(
+        "skin_joint_missing", "skin 0 joint 7",
+        [](Doc& d) {
+            d.primitive()["attributes"]["JOINTS_0"] = d.add<uint8_t>({0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0}, kU8, "VEC4");
+            d.primitive()["attributes"]["WEIGHTS_0"] =
+                d.add<float>({1, 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0}, kFloat, "VEC4");
+            d.doc["skins"] = {{{"joints", {7}}}};
+            d.doc["nodes"][0]["skin"] = 0;
+        },
+        {"skin 0", "joint"});
+    t.doc(
+        "skin_joint_value_past", "JOINTS_0 value 9 with one joint",
+        [](Doc& d) {
+            d.primitive()["attributes"]["JOINTS_0"] = d.add<uint8_t>({9, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0}, kU8, "VEC4");
+            d.primitive()["attributes"]["WEIGHTS_0"] =
+                d.add<float>({1, 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0}, kFloat, "VEC4");
+            d.doc["skins"] = {{{"joints", {0}}}};
+            d.doc["nodes"][0]["skin"] = 0;
+        },
+        {"JOINTS_0 value 9"});
     t.doc("skin_without_weights", "skinned mesh without WEIGHTS_0",
           [](Doc& d) {
               d.doc["skins"] = {{{"joints", {0}}}};
@@ -515,7 +592,8 @@ std::vector<Case> hostile_cases() {
           {"camera 0", "yfov"});
     t.doc("camera_zfar_below_znear", "perspective camera zfar 0.01 < znear 0.1",
           [](Doc& d) {
-              d.doc["cameras"] = {{{"type", "perspective"}, {"perspective", {{"yfov", 0.7}, {"znear", 0.1}, {"zfar", 0.01}}}}};
+              d.doc["cameras"] = {
+                  {{"type", "perspective"}, {"perspective", {{"yfov", 0.7}, {"znear", 0.1}, {"zfar", 0.01}}}}};
               d.doc["nodes"][0]["camera"] = 0;
           },
           {"camera 0", "zfar"});
@@ -528,22 +606,25 @@ std::vector<Case> hostile_cases() {
           {"light 3"});
     t.doc("light_intensity_negative", "directional light intensity -1",
           [](Doc& d) {
-              d.doc["extensions"] = {{"KHR_lights_punctual", {{"lights", {{{"type", "directional"}, {"intensity", -1}}}}}}};
+              d.doc["extensions"] = {
+                  {"KHR_lights_punctual", {{"lights", {{{"type", "directional"}, {"intensity", -1}}}}}}};
               d.doc["nodes"][0]["extensions"] = {{"KHR_lights_punctual", {{"light", 0}}}};
           },
           {"light 0", "intensity"});
     t.doc("material_roughness_range", "roughnessFactor 2",
           [](Doc& d) { d.doc["materials"][0]["pbrMetallicRoughness"]["roughnessFactor"] = 2; }, {"roughnessFactor"});
-    t.doc("primitive_material_negative", "primitive material -3", [](Doc& d) { d.primitive()["material"] = -3; }, {"material -3"});
+    t.doc("primitive_material_negative", "primitive material -3", [](Doc& d) { d.primitive()["material"] = -3; },
+          {"material -3"});
 
     // ---- huge declared counts ------------------------------------------------------------
-    t.doc("accessor_count_2_31", "POSITION count 2147483648 (past int)", [](Doc& d) { d.accessor(0)["count"] = 2147483648u; },
-          {"out of range"});
-    t.doc("accessor_count_2_64", "POSITION count 2^64 - 1", [](Doc& d) { d.accessor(0)["count"] = 18446744073709551615ull; },
-          {"out of range"});
-    t.doc("accessor_count_float_huge", "POSITION count 1e300", [](Doc& d) { d.accessor(0)["count"] = 1e300; }, {"count"});
-    t.doc("buffer_view_length_2_40", "bufferView byteLength 2^40", [](Doc& d) { d.doc["bufferViews"][0]["byteLength"] = 1099511627776ull; },
-          {"out of range"});
+    t.doc("accessor_count_2_31", "POSITION count 2147483648 (past int)",
+          [](Doc& d) { d.accessor(0)["count"] = 2147483648u; }, {"out of range"});
+    t.doc("accessor_count_2_64", "POSITION count 2^64 - 1",
+          [](Doc& d) { d.accessor(0)["count"] = 18446744073709551615ull; }, {"out of range"});
+    t.doc("accessor_count_float_huge", "POSITION count 1e300", [](Doc& d) { d.accessor(0)["count"] = 1e300; },
+          {"count"});
+    t.doc("buffer_view_length_2_40", "bufferView byteLength 2^40",
+          [](Doc& d) { d.doc["bufferViews"][0]["byteLength"] = 1099511627776ull; }, {"out of range"});
     t.doc("strip_over_index_limit", "a triangle strip whose list would pass 2^27 indices",
           [](Doc& d) {
               // 2^26 + 3 u8 indices of 0..2, unrolled to 3 (2^26 + 1) > 2^27 list indices.
@@ -559,10 +640,13 @@ std::vector<Case> hostile_cases() {
         std::string name = std::string("version_") + v;
         for (char& c : name)
             if (c == '.') c = '_';
-        t.doc(name, std::string("asset.version '") + v + "'", [v](Doc& d) { d.doc["asset"]["version"] = v; }, {"asset.version"});
+        t.doc(name, std::string("asset.version '") + v + "'", [v](Doc& d) { d.doc["asset"]["version"] = v; },
+              {"asset.version"});
     }
-    t.doc("version_number", "asset.version 2.0 as a number", [](Doc& d) { d.doc["asset"]["version"] = 2.0; }, {"asset.version"});
-    t.doc("min_version_3", "asset.minVersion 3.0", [](Doc& d) { d.doc["asset"]["minVersion"] = "3.0"; }, {"minVersion"});
+    t.doc("version_number", "asset.version 2.0 as a number", [](Doc& d) { d.doc["asset"]["version"] = 2.0; },
+          {"asset.version"});
+    t.doc("min_version_3", "asset.minVersion 3.0", [](Doc& d) { d.doc["asset"]["minVersion"] = "3.0"; },
+          {"minVersion"});
 
     // ---- .glb containers -----------------------------------------------------------------
     const std::vector<unsigned char> good_glb = base.glb();
@@ -573,12 +657,14 @@ std::vector<Case> hostile_cases() {
               patch_le32(b, 12, json_length - 1);
           },
           {"chunk"});
-    t.glb("glb_json_length_zero", "JSON chunk length 0", [](std::vector<unsigned char>& b) { patch_le32(b, 12, 0); }, {"chunk"});
-    t.glb("glb_first_chunk_bin", "the first chunk is typed BIN", [](std::vector<unsigned char>& b) { patch_le32(b, 16, 0x004E4942); },
-          {"JSON"});
+    t.glb("glb_json_length_zero", "JSON chunk length 0", [](std::vector<unsigned char>& b) { patch_le32(b, 12, 0); },
+          {"chunk"});
+    t.glb("glb_first_chunk_bin", "the first chunk is typed BIN",
+          [](std::vector<unsigned char>& b) { patch_le32(b, 16, 0x004E4942); }, {"JSON"});
     t.glb("glb_second_chunk_json", "the second chunk is typed JSON",
           [&](std::vector<unsigned char>& b) { patch_le32(b, 20 + json_length + 4, 0x4E4F534A); }, {"BIN"});
-    t.glb("glb_length_zero", "GLB header length 0", [](std::vector<unsigned char>& b) { patch_le32(b, 8, 0); }, {"GLB header"});
+    t.glb("glb_length_zero", "GLB header length 0", [](std::vector<unsigned char>& b) { patch_le32(b, 8, 0); },
+          {"GLB header"});
     t.glb("glb_bin_length_max", "BIN chunk length 2^32 - 4",
           [&](std::vector<unsigned char>& b) { patch_le32(b, 20 + json_length, 0xFFFFFFFCu); }, {"chunk 1 length"});
     t.glb("glb_json_garbage", "JSON chunk full of binary bytes",
@@ -598,16 +684,19 @@ std::vector<Case> hostile_cases() {
     }
     {
         std::vector<unsigned char> header = {'g', 'l', 'T', 'F', 2, 0, 0, 0, 12, 0, 0, 0};
-        t.raw("glb_header_only", "a 12-byte GLB header and nothing else", "scene.glb", {{"scene.glb", header}}, {"truncated"});
+        t.raw("glb_header_only", "a 12-byte GLB header and nothing else", "scene.glb", {{"scene.glb", header}},
+              {"truncated"});
         t.raw("glb_empty", "an empty .glb", "scene.glb", {{"scene.glb", {}}}, {"not a binary glTF"});
     }
 
     // ---- the scene file itself ------------------------------------------------------------
     t.raw("gltf_empty", "an empty .gltf", "scene.gltf", {{"scene.gltf", {}}}, {"invalid JSON"});
-    t.text("gltf_trailing_garbage", "valid JSON followed by garbage", Doc().inline_text() + " }}}{{{", {"invalid JSON"});
-    t.text("gltf_bad_utf8", "a name with invalid UTF-8", R"({"asset":{"version":"2.0"},"nodes":[{"name":")" + std::string("\xC3\x28") + "\"}]}",
+    t.text("gltf_trailing_garbage", "valid JSON followed by garbage", Doc().inline_text() + " }}}{{{",
            {"invalid JSON"});
-    t.raw("scene_is_fifo", "the scene file is a FIFO", "scene.gltf", {{"scene.gltf", {}, File::Kind::Fifo}}, {"not a regular file"});
+    t.text("gltf_bad_utf8", "a name with invalid UTF-8",
+           R"({"asset":{"version":"2.0"},"nodes":[{"name":")" + std::string("\xC3\x28") + "\"}]}", {"invalid JSON"});
+    t.raw("scene_is_fifo", "the scene file is a FIFO", "scene.gltf", {{"scene.gltf", {}, File::Kind::Fifo}},
+          {"not a regular file"});
     t.raw("scene_is_directory", "the scene path is a folder", "scene.gltf", {{"scene.gltf/x", {1}}}, {"directory"});
 
     // ---- wet parameters ------------------------------------------------------------------
@@ -633,8 +722,15 @@ std::vector<Case> hostile_cases() {
     t.wet("wet_time_huge", {{"time", 1e39}}, {"'cotton'", "time"});
     t.wet("wet_not_object", "wet", {"'cotton'", "wet_cloth"});
     t.doc("ambient_negative", "extras.ambient_radiance with a negative entry",
-          [](Doc& d) { d.doc["extras"] = {{"ambient_radiance", {0.1, -0.1, 0.1}}}; }, {"ambient_radiance"});
-    t.doc("exposure_string", "extras.exposure \"1\"", [](Doc& d) { d.doc["extras"] = {{"exposure", "1"}}; }, {"exposure"});
+          [](Doc& d) {
+              d.doc["extras"] = {{"ambient_radiance", {0.1, -0.1, 0.1}}};
+          },
+          {"ambient_radiance"});
+    t.doc("exposure_string", "extras.exposure \"1\"",
+          [](Doc& d) {
+              d.doc["extras"] = {{"exposure", "1"}};
+          },
+          {"exposure"});
 
     // ---- URIs ----------------------------------------------------------------------------
     const std::vector<File> outside = {{"outside.bin", base.bin}};
@@ -661,7 +757,8 @@ std::vector<Case> hostile_cases() {
     t.buffer_uri("uri_empty", "", {"empty"});
     t.buffer_uri("uri_tilde", "~/scene.bin", {"buffer 0", "'~/scene.bin'", "no such file"});
     t.buffer_uri("uri_very_long", std::string(5000, 'a') + ".bin", {"buffer 0"});
-    t.buffer_uri("uri_dev_zero_link", "zero.bin", {"outside the scene folder"}, {{"zero.bin", {}, File::Kind::Symlink, "/dev/zero"}});
+    t.buffer_uri("uri_dev_zero_link", "zero.bin", {"outside the scene folder"},
+                 {{"zero.bin", {}, File::Kind::Symlink, "/dev/zero"}});
     t.buffer_uri("uri_fifo", "pipe.bin", {"buffer 0", "not a regular file"}, {{"pipe.bin", {}, File::Kind::Fifo}});
     t.buffer_uri("uri_directory", "sub", {"buffer 0", "is a directory"}, {{"sub/x", {1}}});
     t.image_uri("image_uri_dotdot_deep", "../../../../../../../../etc/passwd", {"outside the scene folder"});
@@ -674,7 +771,8 @@ std::vector<Case> valid_cases(const std::string& shared_dir) {
     const auto add_text = [&](const std::string& name, const std::string& what, const std::string& text) {
         out.push_back(Case{name, what, "scene.gltf", {{"scene.gltf", bytes_of(text)}}, {}, true});
     };
-    const auto add_glb = [&](const std::string& name, const std::string& what, const std::vector<unsigned char>& bytes) {
+    const auto add_glb = [&](const std::string& name, const std::string& what,
+                             const std::vector<unsigned char>& bytes) {
         out.push_back(Case{name, what, "scene.glb", {{"scene.glb", bytes}}, {}, true});
     };
     {
@@ -694,9 +792,11 @@ std::vector<Case> valid_cases(const std::string& shared_dir) {
     {
         Doc d;
         d.primitive()["attributes"]["JOINTS_0"] = d.add<uint8_t>({0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0}, kU8, "VEC4");
-        d.primitive()["attributes"]["WEIGHTS_0"] = d.add<float>({1, 0, 0, 0, 1, 0, 0, 0, 0.5f, 0.5f, 0, 0}, kFloat, "VEC4");
-        const int ibm = d.add<float>({1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, -1, 1},
-                                     kFloat, "MAT4");
+        d.primitive()["attributes"]["WEIGHTS_0"] =
+            d.add<float>({1, 0, 0, 0, 1, 0, 0, 0, 0.5f, 0.5f, 0, 0}, kFloat, "VEC4");
+        const int ibm = d.add<float>(
+            {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, -1, 1}, kFloat,
+            "MAT4");
         d.doc["skins"] = {{{"joints", {1, 2}}, {"inverseBindMatrices", ibm}}};
         d.doc["nodes"] = {{{"mesh", 0}, {"skin", 0}},
                           {{"translation", {0, 1, 0}}, {"children", {2}}},
@@ -708,10 +808,13 @@ std::vector<Case> valid_cases(const std::string& shared_dir) {
         Doc d;
         const int quad = d.add<float>({0, 0, 0, 1, 0, 0, 0, 1, 0, 1, 1, 0}, kFloat, "VEC3");
         d.doc["meshes"][0]["primitives"].push_back({{"attributes", {{"POSITION", quad}}}, {"mode", 5}});
-        d.doc["meshes"][0]["primitives"].push_back({{"attributes", {{"POSITION", quad}}}, {"mode", 6}, {"material", 1}});
+        d.doc["meshes"][0]["primitives"].push_back(
+            {{"attributes", {{"POSITION", quad}}}, {"mode", 6}, {"material", 1}});
         d.doc["meshes"][0]["primitives"].push_back({{"attributes", {{"POSITION", quad}}}, {"mode", 1}});
-        d.doc["materials"].push_back({{"name", "silk"}, {"doubleSided", true}, {"extras", {{"wet_cloth", {{"beta", 0.3}, {"time", 0.5}}}}}});
-        d.doc["nodes"] = {{{"mesh", 0}, {"children", {1}}}, {{"mesh", 0}, {"matrix", {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 2, 0, 0, 1}}}};
+        d.doc["materials"].push_back(
+            {{"name", "silk"}, {"doubleSided", true}, {"extras", {{"wet_cloth", {{"beta", 0.3}, {"time", 0.5}}}}}});
+        d.doc["nodes"] = {{{"mesh", 0}, {"children", {1}}},
+                          {{"mesh", 0}, {"matrix", {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 2, 0, 0, 1}}}};
         add_text("seed_modes", "strip, fan, lines, two materials, two nodes", d.inline_text());
     }
     if (shared_dir.empty()) return out;
@@ -738,18 +841,21 @@ std::vector<Case> valid_cases(const std::string& shared_dir) {
         for (int j = 0; j < 4; ++j)
             for (int i = 0; i < 4; ++i) {
                 const uint16_t v = uint16_t(j * 5 + i);
-                idx.insert(idx.end(), {v, uint16_t(v + 5), uint16_t(v + 1), uint16_t(v + 1), uint16_t(v + 5), uint16_t(v + 6)});
+                idx.insert(idx.end(),
+                           {v, uint16_t(v + 5), uint16_t(v + 1), uint16_t(v + 1), uint16_t(v + 5), uint16_t(v + 6)});
             }
         grid.doc["accessors"] = json::array();
         grid.doc["bufferViews"] = json::array();
         grid.bin.clear();
-        const int p = grid.add<float>(pos, kFloat, "VEC3"), n = grid.add<float>(nrm, kFloat, "VEC3"), u = grid.add<float>(uv, kFloat, "VEC2");
+        const int p = grid.add<float>(pos, kFloat, "VEC3"), n = grid.add<float>(nrm, kFloat, "VEC3"),
+                  u = grid.add<float>(uv, kFloat, "VEC2");
         const int ix = grid.add<uint16_t>(idx, kU16, "SCALAR");
         grid.doc["accessors"][size_t(p)]["min"] = {-1, 0, -1};
         grid.doc["accessors"][size_t(p)]["max"] = {1, 0.2, 1};
         bench["accessors"] = grid.doc["accessors"];
         bench["bufferViews"] = grid.doc["bufferViews"];
-        bench["buffers"] = {{{"uri", "data:application/octet-stream;base64," + base64(grid.bin)}, {"byteLength", grid.bin.size()}}};
+        bench["buffers"] = {
+            {{"uri", "data:application/octet-stream;base64," + base64(grid.bin)}, {"byteLength", grid.bin.size()}}};
         json prim = {{"attributes", {{"POSITION", p}, {"NORMAL", n}, {"TEXCOORD_0", u}}}, {"indices", ix}};
         for (size_t m = 0; m < bench["meshes"].size(); ++m) {
             json& primitives = bench["meshes"][m]["primitives"];
@@ -789,7 +895,8 @@ std::vector<Case> stress_cases() {
         }
         d.doc["nodes"] = nodes;
         d.doc["scenes"][0]["nodes"] = roots;
-        out.push_back(Case{"stress_50000_instances", "50000 nodes sharing one mesh", "scene.gltf", d.files("scene"), {}, true});
+        out.push_back(
+            Case{"stress_50000_instances", "50000 nodes sharing one mesh", "scene.gltf", d.files("scene"), {}, true});
     }
     {
         // 20000 images no material samples (never opened), plus one that is.
@@ -798,7 +905,8 @@ std::vector<Case> stress_cases() {
         for (int i = 0; i < 20000; ++i) d.doc["images"].push_back({{"uri", "unused_" + std::to_string(i) + ".png"}});
         std::vector<File> files = d.files("scene");
         files.push_back({"ok.png", small_png()});
-        out.push_back(Case{"stress_20000_unused_images", "20000 images nothing samples", "scene.gltf", files, {}, true});
+        out.push_back(
+            Case{"stress_20000_unused_images", "20000 images nothing samples", "scene.gltf", files, {}, true});
     }
     return out;
 }
@@ -837,9 +945,7 @@ fs::path write_case(const Case& c, const fs::path& root) {
             case File::Kind::Fifo:
                 if (::mkfifo(p.c_str(), 0600) != 0) throw std::runtime_error("cannot make FIFO " + p.string());
                 break;
-            case File::Kind::Symlink:
-                fs::create_symlink(f.link_target, p);
-                break;
+            case File::Kind::Symlink: fs::create_symlink(f.link_target, p); break;
         }
     }
     return root / c.scene;

@@ -47,7 +47,8 @@ int main(int argc, char** argv) {
                 if (seeds) {
                     std::vector<unsigned char> bytes;
                     if (!wc::hard::fuzz_input(c, &bytes) || bytes.size() > (256u << 10)) continue;
-                    std::ofstream out(fs::path(dir) / (c.name + fs::path(c.scene).extension().string()), std::ios::binary);
+                    std::ofstream out(fs::path(dir) / (c.name + fs::path(c.scene).extension().string()),
+                                      std::ios::binary);
                     out.write(reinterpret_cast<const char*>(bytes.data()), std::streamsize(bytes.size()));
                 } else {
                     wc::hard::write_case(c, fs::path(dir) / g.kind / c.name);

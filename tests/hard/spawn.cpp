@@ -38,8 +38,10 @@ RunResult run_process(const std::vector<std::string>& argv, const std::string& s
     // stdin is written from here as the child reads, so a large input cannot deadlock.
     size_t written = 0;
     int in_fd = in[1];
-    if (stdin_text.empty()) ::close(in_fd), in_fd = -1;
-    else ::fcntl(in_fd, F_SETFL, O_NONBLOCK);
+    if (stdin_text.empty())
+        ::close(in_fd), in_fd = -1;
+    else
+        ::fcntl(in_fd, F_SETFL, O_NONBLOCK);
     ::signal(SIGPIPE, SIG_IGN);
     int open_fds = 2;
     bool out_open = true, err_open = true;
@@ -70,8 +72,10 @@ RunResult run_process(const std::vector<std::string>& argv, const std::string& s
             if (got > 0) {
                 (fds[i].fd == out[0] ? r.out : r.err).append(buffer, size_t(got));
             } else if (got == 0 || (errno != EINTR && errno != EAGAIN)) {
-                if (fds[i].fd == out[0]) out_open = false;
-                else err_open = false;
+                if (fds[i].fd == out[0])
+                    out_open = false;
+                else
+                    err_open = false;
                 --open_fds;
             }
         }

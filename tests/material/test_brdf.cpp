@@ -51,8 +51,7 @@ double furnace(glm::vec3 v, float roughness, int which = 0) {
             const double cos_h = 1.0 / std::sqrt(1.0 + tan2);
             const double sin_h = std::sqrt(std::max(0.0, 1.0 - cos_h * cos_h));
             const double phi = 2.0 * M_PI * u2;
-            const glm::vec3 h(float(sin_h * std::cos(phi)), float(sin_h * std::sin(phi)),
-                              float(cos_h));
+            const glm::vec3 h(float(sin_h * std::cos(phi)), float(sin_h * std::sin(phi)), float(cos_h));
             const float n_dot_h = h.z;
             const double density_h = ggx_density(n_dot_h, alpha) * n_dot_h;
             if (which == 1) {
@@ -65,8 +64,8 @@ double furnace(glm::vec3 v, float roughness, int which = 0) {
             const float n_dot_l = l.z;
             if (n_dot_l <= 0.0f) continue;
             const float n_dot_v = std::max(v.z, wc::kMinNdotV);
-            const double lobe = double(wc::d_ggx(n_dot_h, alpha)) *
-                                wc::v_smith_ggx_correlated(n_dot_v, n_dot_l, alpha) * n_dot_l;
+            const double lobe =
+                double(wc::d_ggx(n_dot_h, alpha)) * wc::v_smith_ggx_correlated(n_dot_v, n_dot_l, alpha) * n_dot_l;
             sum += lobe * 4.0 * v_dot_h / density_h;
         }
     return sum / (double(n) * n);
@@ -80,8 +79,7 @@ TEST_CASE("the BRDF terms at hand-computed points", "[brdf]") {
     CHECK(wc::d_ggx(0.0f, 0.5f) == Approx(0.25 / M_PI).epsilon(1e-6));          // a^2 / pi
     CHECK(wc::d_ggx(1.0f, 0.5f) == Approx(1.0 / (M_PI * 0.25)).epsilon(1e-6));  // 1 / (pi a^2)
     CHECK(wc::v_smith_ggx_correlated(1.0f, 1.0f, 0.3f) == Approx(0.25).epsilon(1e-6));
-    CHECK(wc::v_smith_ggx_correlated(0.5f, 0.5f, 1.0f) ==
-          Approx(0.5).epsilon(1e-6));  // 0.5/(2 nl nv)
+    CHECK(wc::v_smith_ggx_correlated(0.5f, 0.5f, 1.0f) == Approx(0.5).epsilon(1e-6));  // 0.5/(2 nl nv)
     CHECK(wc::f_schlick(1.0f, 0.04f) == 0.04f);
     CHECK(wc::f_schlick(0.0f, 0.04f) == 1.0f);
     CHECK(wc::f_schlick(0.5f, 0.0f) == Approx(1.0 / 32.0).epsilon(1e-6));
@@ -114,12 +112,11 @@ TEST_CASE("brdf_cos equals the product of its terms", "[brdf]") {
         const float R = unit(rng), S = unit(rng);
         const glm::vec3 c(unit(rng), unit(rng), unit(rng));
         const glm::vec3 h = glm::normalize(v + l);
-        const float nl = std::max(glm::dot(n, l), 0.0f),
-                    nv = std::max(glm::dot(n, v), wc::kMinNdotV);
+        const float nl = std::max(glm::dot(n, l), 0.0f), nv = std::max(glm::dot(n, v), wc::kMinNdotV);
         const float nh = std::max(glm::dot(n, h), 0.0f), vh = std::max(glm::dot(v, h), 0.0f);
         const float a = std::max(R * R, wc::kMinGgxAlpha);
-        const double spec = double(wc::d_ggx(nh, a)) * wc::v_smith_ggx_correlated(nv, nl, a) *
-                            wc::f_schlick(vh, 0.08f * S);
+        const double spec =
+            double(wc::d_ggx(nh, a)) * wc::v_smith_ggx_correlated(nv, nl, a) * wc::f_schlick(vh, 0.08f * S);
         const glm::vec3 f = wc::brdf_cos(n, v, l, c, R, S, 0.7f, 1.3f);
         const double scale = 1e-4 * (1.0 + spec);
         REQUIRE(std::fabs(f.x - (0.7 * c.x / M_PI + 1.3 * spec) * nl) <= scale);
@@ -134,8 +131,7 @@ TEST_CASE("brdf_cos is non-negative and finite for random directions", "[brdf]")
     for (int k = 0; k < 50000; ++k) {
         const glm::vec3 n = random_unit(rng), v = random_unit(rng), l = random_unit(rng);
         const float R = k % 10 == 0 ? 0.0f : unit(rng), S = unit(rng);
-        const glm::vec3 f =
-            wc::brdf_cos(n, v, l, glm::vec3(unit(rng), unit(rng), unit(rng)), R, S, 1.0f, 1.0f);
+        const glm::vec3 f = wc::brdf_cos(n, v, l, glm::vec3(unit(rng), unit(rng), unit(rng)), R, S, 1.0f, 1.0f);
         INFO("R " << R << " S " << S << " n.v " << glm::dot(n, v) << " n.l " << glm::dot(n, l));
         REQUIRE(finite(f));
         REQUIRE(f.x >= 0.0f);
@@ -202,8 +198,7 @@ TEST_CASE("brdf_cos stays finite at grazing angles and degenerate input", "[brdf
     // The mirror (R = 0) is the floored lobe: D(n.h = 1) = 1 / (pi kMinGgxAlpha^2).
     const double peak = 1.0 / (M_PI * double(wc::kMinGgxAlpha) * wc::kMinGgxAlpha);
     CHECK(wc::d_ggx(1.0f, wc::ggx_alpha(0.0f)) == Approx(peak).epsilon(0.15));
-    CHECK(wc::cook_torrance_cos(kUp, kUp, kUp, 0.0f, 1.0f) ==
-          Approx(peak * 0.25 * 0.08).epsilon(0.15));
+    CHECK(wc::cook_torrance_cos(kUp, kUp, kUp, 0.0f, 1.0f) == Approx(peak * 0.25 * 0.08).epsilon(0.15));
 }
 
 TEST_CASE("white furnace: the GGX lobe with F = 1 reflects at most all the light", "[brdf]") {
@@ -265,13 +260,11 @@ TEST_CASE("sRGB transfer function of IEC 61966-2-1", "[brdf]") {
     CHECK(wc::srgb_decode(2.0f) == 1.0f);
     CHECK(wc::srgb_encode(0.002f) == 12.92f * 0.002f);
     CHECK(wc::srgb_encode(0.5f) == Approx(0.7353569831).epsilon(1e-6));
-    CHECK(wc::srgb_encode(0.18f) ==
-          Approx(1.055 * std::pow(0.18, 1.0 / 2.4) - 0.055).epsilon(1e-6));
+    CHECK(wc::srgb_encode(0.18f) == Approx(1.055 * std::pow(0.18, 1.0 / 2.4) - 0.055).epsilon(1e-6));
     CHECK(wc::srgb_decode(0.5f) == Approx(0.2140411405).epsilon(1e-6));
     CHECK(wc::srgb_decode(0.04f) == Approx(0.04 / 12.92).epsilon(1e-6));
     // The two pieces meet at the threshold (to the precision of the standard's constants).
-    CHECK(wc::srgb_encode(0.0031308f) ==
-          Approx(wc::srgb_encode(std::nextafter(0.0031308f, 1.0f))).epsilon(1e-4));
+    CHECK(wc::srgb_encode(0.0031308f) == Approx(wc::srgb_encode(std::nextafter(0.0031308f, 1.0f))).epsilon(1e-4));
     for (int i = 0; i <= 1000; ++i) {
         const float x = i / 1000.0f;
         REQUIRE(wc::srgb_decode(wc::srgb_encode(x)) == Approx(x).margin(1e-6).epsilon(1e-5));
@@ -288,9 +281,9 @@ TEST_CASE("srgb8_encode_batch gives lrint(srgb_encode(x) * 255) for every kind o
         in.push_back(x);
         in.push_back(-x);
     }
-    for (float x : {0.0f, -0.0f, 1.0f, 1e30f, std::numeric_limits<float>::infinity(),
-                    -std::numeric_limits<float>::infinity(), std::numeric_limits<float>::quiet_NaN(),
-                    std::numeric_limits<float>::denorm_min(), 0.0031308f, 0.04045f})
+    for (float x :
+         {0.0f, -0.0f, 1.0f, 1e30f, std::numeric_limits<float>::infinity(), -std::numeric_limits<float>::infinity(),
+          std::numeric_limits<float>::quiet_NaN(), std::numeric_limits<float>::denorm_min(), 0.0031308f, 0.04045f})
         in.push_back(x);
     for (float scale : {1.0f, 0.7f, 3.0f}) {
         std::vector<unsigned char> out(in.size());
@@ -308,7 +301,10 @@ TEST_CASE("srgb8_encode_batch gives lrint(srgb_encode(x) * 255) for every kind o
             const uint32_t mid = lo + (hi - lo) / 2;
             float x;
             std::memcpy(&x, &mid, sizeof x);
-            if (std::lrint(wc::srgb_encode(x) * 255.0f) >= k) hi = mid; else lo = mid + 1;
+            if (std::lrint(wc::srgb_encode(x) * 255.0f) >= k)
+                hi = mid;
+            else
+                lo = mid + 1;
         }
         float step, below;
         std::memcpy(&step, &lo, sizeof step);

@@ -56,8 +56,7 @@ double lobe_from_terms(glm::vec3 n, glm::vec3 v, glm::vec3 l, float roughness, f
     const float nh = std::fmax(dot3(n, h), 0.0f);
     const float vh = std::fmax(dot3(v, h), 0.0f);
     const float a = wc::ggx_alpha(roughness);
-    return double(wc::d_ggx(nh, a)) * wc::v_smith_ggx_correlated(nv, nl, a) * wc::f_schlick(vh, 0.08f * specular) *
-           nl;
+    return double(wc::d_ggx(nh, a)) * wc::v_smith_ggx_correlated(nv, nl, a) * wc::f_schlick(vh, 0.08f * specular) * nl;
 }
 
 struct HardBatch {
@@ -102,10 +101,12 @@ HardBatch hard_batch(const glm::vec3& to_light) {
                                {3e19f, -2e19f, 1e19f},
                                {nan, 0, 1},
                                {inf, 0, 0}};
-    const glm::vec3 normals[] = {kUp,       to_light,          {0, 0, 0},  {0, 0, 1e-20f}, {0, 0, 1e-14f},
-                                 {0, 0, 5}, {0, 1e19f, 1e19f}, {nan, 0, 0}, {0, -inf, 0},  -kUp};
-    const glm::vec2 uvs[] = {{0, 0}, {0.37f, 0.61f}, {-2.5f, 7.25f}, {4166.7f, -4166.7f}, {1e5f, 1e5f}, {nan, 0.5f}, {0.5f, inf}};
-    const glm::vec3 ps[] = {{0, 0, 0}, {0.1f, -0.7f, 0.3f}, {33333.3f, -1.0f, 2.0f}, {1e5f, 1e5f, -1e5f}, {nan, 0, 0}, {0, 0, -inf}};
+    const glm::vec3 normals[] = {kUp,       to_light,          {0, 0, 0},   {0, 0, 1e-20f}, {0, 0, 1e-14f},
+                                 {0, 0, 5}, {0, 1e19f, 1e19f}, {nan, 0, 0}, {0, -inf, 0},   -kUp};
+    const glm::vec2 uvs[] = {{0, 0},       {0.37f, 0.61f}, {-2.5f, 7.25f}, {4166.7f, -4166.7f},
+                             {1e5f, 1e5f}, {nan, 0.5f},    {0.5f, inf}};
+    const glm::vec3 ps[] = {{0, 0, 0},           {0.1f, -0.7f, 0.3f}, {33333.3f, -1.0f, 2.0f},
+                            {1e5f, 1e5f, -1e5f}, {nan, 0, 0},         {0, 0, -inf}};
     const glm::vec3 bases[] = {{0, 0, 0}, {1, 1, 1}, {0.55f, 0.12f, 0.1f}};
     size_t k = 0;
     for (const glm::vec3& view : views)
@@ -144,7 +145,7 @@ double radiance_bound(const wc::WetParams& params, const wc::AnalyticLighting& l
 struct Edge {
     const char* name;
     std::vector<std::string> values;  // the ends of the documented range (README table)
-    std::string just_outside;          // refused
+    std::string just_outside;         // refused
 };
 
 const std::vector<Edge>& parameter_edges() {
@@ -225,8 +226,8 @@ TEST_CASE("hard: the GGX alpha floor kMinGgxAlpha at its edge", "[hard][brdf][cl
 
 TEST_CASE("hard: the n.v floor kMinNdotV and the n.l n.h v.h clamps at their edges", "[hard][brdf][clamp]") {
     const glm::vec3 l = glm::normalize(glm::vec3(0.3f, 0.2f, 0.9f));
-    for (float nv : {-0.5f, -1e-6f, -0.0f, 0.0f, 0.25f * wc::kMinNdotV, std::nextafter(wc::kMinNdotV, 0.0f), wc::kMinNdotV,
-                     std::nextafter(wc::kMinNdotV, 1.0f), 2.0f * wc::kMinNdotV, 1e-2f, 1.0f})
+    for (float nv : {-0.5f, -1e-6f, -0.0f, 0.0f, 0.25f * wc::kMinNdotV, std::nextafter(wc::kMinNdotV, 0.0f),
+                     wc::kMinNdotV, std::nextafter(wc::kMinNdotV, 1.0f), 2.0f * wc::kMinNdotV, 1e-2f, 1.0f})
         for (float R : {0.0f, 0.15f, 1.0f})
             for (float azimuth : {0.0f, 1.3f, 3.1f}) {
                 const glm::vec3 v = with_cosine(nv, azimuth);
@@ -281,8 +282,8 @@ TEST_CASE("hard: l = -v takes h = n and stays finite next to the degenerate half
 }
 
 TEST_CASE("hard: brdf_cos over grazing and degenerate directions stays under the clamp bound", "[hard][brdf]") {
-    const float cosines[] = {1.0f, 0.999999f, 0.5f, 1e-3f, wc::kMinNdotV, 0.5f * wc::kMinNdotV, 1e-7f, 0.0f, -0.0f,
-                             -1e-7f, -1e-3f, -0.3f, -1.0f};
+    const float cosines[] = {1.0f,  0.999999f, 0.5f,   1e-3f, wc::kMinNdotV, 0.5f * wc::kMinNdotV, 1e-7f, 0.0f,
+                             -0.0f, -1e-7f,    -1e-3f, -0.3f, -1.0f};
     const float azimuths[] = {0.0f, 0.5f, float(kPiD) * 0.5f, float(kPiD)};
     const float roughness[] = {0.0f, 1e-4f, std::sqrt(wc::kMinGgxAlpha), 0.15f, 0.9f, 1.0f};
     long checked = 0;
@@ -390,7 +391,8 @@ TEST_CASE("hard: the wet mix at beta J K Y Z = 0 and 1 is the documented corner"
                             REQUIRE(mix.specular == Approx((1 - M) * Y + M * Z).margin(1e-7));
                             REQUIRE(mix.roughness >= 0.0f);
                             REQUIRE(mix.roughness <= 1.0f);
-                            for (int c = 0; c < 3; ++c) REQUIRE(mix.color[c] == Approx((1 - M) * B[c] + M * T[c]).margin(1e-7));
+                            for (int c = 0; c < 3; ++c)
+                                REQUIRE(mix.color[c] == Approx((1 - M) * B[c] + M * T[c]).margin(1e-7));
                             if (M == 1.0f) REQUIRE(mix.color == T);
                             if (M == 0.0f) REQUIRE(mix.color == B);
                         }
@@ -415,7 +417,8 @@ TEST_CASE("hard: w below 0 leaves nothing wet and w above 1 wets everything", "[
         wet += wc::mask_M(D, w) > 0.0f;
         for (double t : {1.0 + 1e-6, 2.0, 1e3, 1e6, 1e9}) {  // w = t + moving - static > 1
             const wc::WetFrame frame = wc::make_wet_frame(params, t);
-            const float wt = wc::mask_threshold(frame.time, wc::moving_term(params, frame, p), wc::static_term(params, p));
+            const float wt =
+                wc::mask_threshold(frame.time, wc::moving_term(params, frame, p), wc::static_term(params, p));
             const float Dt = wc::mask_D(params, uv);
             if (t >= 2.0) REQUIRE(wt > 1.0f);
             if (wt > 1.0f) REQUIRE(wc::mask_M(Dt, wt) == 1.0f - Dt);
@@ -512,7 +515,8 @@ TEST_CASE("hard: time from 0 to 1e9 neither freezes nor turns blocky against the
         for (int k = 0; k < 400; ++k) {
             const glm::vec3 a(-0.2f + 1e-3f * float(k), 0.37f, -0.11f), b(a.x + 1e-3f, a.y, a.z);
             const double df = double(wc::moving_term(params, frame, b)) - wc::moving_term(params, frame, a);
-            const double dd = wc::moving_term_double(params, t, b.x, b.y, b.z) - wc::moving_term_double(params, t, a.x, a.y, a.z);
+            const double dd =
+                wc::moving_term_double(params, t, b.x, b.y, b.z) - wc::moving_term_double(params, t, a.x, a.y, a.z);
             worst_space = std::max(worst_space, std::fabs(df - dd));
         }
         INFO("worst neighbour difference " << worst_space);
@@ -521,9 +525,11 @@ TEST_CASE("hard: time from 0 to 1e9 neither freezes nor turns blocky against the
         // The threshold: finite, and from t >= 2 on everything is wet.
         for (int k = 0; k < 200; ++k) {
             const glm::vec3 p(coord(rng), coord(rng), coord(rng));
-            const float w = wc::mask_threshold(frame.time, wc::moving_term(params, frame, p), wc::static_term(params, p));
+            const float w =
+                wc::mask_threshold(frame.time, wc::moving_term(params, frame, p), wc::static_term(params, p));
             REQUIRE(std::isfinite(w));
-            const double wd = (t + wc::moving_term_double(params, t, p.x, p.y, p.z)) - wc::static_term_double(params, p.x, p.y, p.z);
+            const double wd =
+                (t + wc::moving_term_double(params, t, p.x, p.y, p.z)) - wc::static_term_double(params, p.x, p.y, p.z);
             REQUIRE(std::fabs(w - wd) <= 2e-6 + 1e-7 * t);  // float t has a relative ulp of 6e-8
             if (t >= 2.0) REQUIRE(w > 1.0f);
         }
@@ -601,7 +607,8 @@ TEST_CASE("hard: noise coordinates up to 1e5 agree with the double path at the s
         REQUIRE(s >= 0.0f);
         REQUIRE(s <= 1.0f);
         // Same float noise coordinates as the float path forms, evaluated in double.
-        const double n = wc::noise3_double(params.anim_frequency * p.x, params.anim_frequency * p.y, params.anim_frequency * p.z);
+        const double n =
+            wc::noise3_double(params.anim_frequency * p.x, params.anim_frequency * p.y, params.anim_frequency * p.z);
         worst_static = std::max(worst_static, std::fabs(s - std::pow(wc::n01_double(n), double(params.f))));
     }
     CHECK(worst_static < 4e-6);

@@ -84,8 +84,7 @@ TEST_CASE("the branch-free gradient equals Perlin's grad for each of the 16 hash
             INFO("hash " << h << " at corner (" << X << ", " << Y << ", 0)");
             const double expected = published_grad<double>(h, 1.0, 3.0, 9.0);
             CHECK(std::fabs(wc::noise3_double(X + e, Y + 3 * e, 9 * e) / e - expected) < 1e-3);
-            CHECK(std::fabs(wc::noise3(float(X + e), float(Y + 3 * e), float(9 * e)) / e -
-                            expected) < 1e-3);
+            CHECK(std::fabs(wc::noise3(float(X + e), float(Y + 3 * e), float(9 * e)) / e - expected) < 1e-3);
         }
     CHECK(hashes_done.size() == 16);
 }
@@ -96,9 +95,7 @@ TEST_CASE("noise3 equals Perlin's published code exactly in float and double", "
     std::set<int> hashes;
     for (int k = 0; k < 20000; ++k) {
         const double x = coord(rng), y = coord(rng), z = coord(rng);
-        hashes.insert(corner_hash(int(std::floor(x)) & 255, int(std::floor(y)) & 255,
-                                  int(std::floor(z)) & 255) &
-                      15);
+        hashes.insert(corner_hash(int(std::floor(x)) & 255, int(std::floor(y)) & 255, int(std::floor(z)) & 255) & 15);
         INFO("at (" << x << ", " << y << ", " << z << ")");
         REQUIRE(wc::noise3_double(x, y, z) == published_noise<double>(x, y, z));
         const float fx = float(x), fy = float(y), fz = float(z);
@@ -123,8 +120,7 @@ TEST_CASE("float noise3 agrees with double noise3 within 2e-6", "[noise]") {
         double worst = 0.0;
         for (size_t k = 0; k + 2 < points.size(); k += 3) {
             const float x = points[k], y = points[k + 1], z = points[k + 2];
-            worst = std::max(worst,
-                             std::fabs(double(wc::noise3(x, y, z)) - wc::noise3_double(x, y, z)));
+            worst = std::max(worst, std::fabs(double(wc::noise3(x, y, z)) - wc::noise3_double(x, y, z)));
         }
         return worst;
     };
@@ -139,8 +135,8 @@ TEST_CASE("float noise3 agrees with double noise3 within 2e-6", "[noise]") {
     const double worst_random = max_difference(random_points);
     const double worst_planes = max_difference(near_planes);
     const double worst_large = max_difference(large);
-    INFO("max |float - double|: random " << worst_random << ", near planes " << worst_planes
-                                         << ", |x| <= 1e4 " << worst_large);
+    INFO("max |float - double|: random " << worst_random << ", near planes " << worst_planes << ", |x| <= 1e4 "
+                                         << worst_large);
     CHECK(worst_random < 2e-6);
     CHECK(worst_planes < 2e-6);
     CHECK(worst_large < 2e-6);
@@ -166,27 +162,15 @@ TEST_CASE("noise3 has period 256 on every axis", "[noise]") {
 TEST_CASE("noise3_lattice with offset i and fraction f equals noise3_double at i + f", "[noise]") {
     std::mt19937 rng(5);
     std::uniform_real_distribution<float> frac(-4.0f, 4.0f);
-    const int32_t bases[] = {0,
-                             1,
-                             -1,
-                             255,
-                             -256,
-                             1 << 30,
-                             (1 << 30) + 77,
-                             -(1 << 30) - 5,
-                             2147483647,
-                             -2147483647 - 1,
-                             123456789,
-                             -98765};
+    const int32_t bases[] = {
+        0, 1, -1, 255, -256, 1 << 30, (1 << 30) + 77, -(1 << 30) - 5, 2147483647, -2147483647 - 1, 123456789, -98765};
     double worst = 0.0;
     for (int32_t i : bases)
         for (int k = 0; k < 500; ++k) {
             const float fx = frac(rng), fy = frac(rng), fz = frac(rng);
             const int32_t iy = i ^ 0x5a5a, iz = -(i / 2);
-            const double expected =
-                wc::noise3_double(double(i) + fx, double(iy) + fy, double(iz) + fz);
-            worst = std::max(
-                worst, std::fabs(double(wc::noise3_lattice(i, iy, iz, fx, fy, fz)) - expected));
+            const double expected = wc::noise3_double(double(i) + fx, double(iy) + fy, double(iz) + fz);
+            worst = std::max(worst, std::fabs(double(wc::noise3_lattice(i, iy, iz, fx, fy, fz)) - expected));
         }
     INFO("max difference " << worst);
     CHECK(worst < 2e-6);

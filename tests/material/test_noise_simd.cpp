@@ -50,19 +50,17 @@ Points edge_points() {
     std::uniform_real_distribution<float> frac(0.0f, 1.0f);
     for (int k = 0; k < 3000; ++k) {
         const float a = float(lattice(rng)), b = float(lattice(rng)), c = float(lattice(rng));
-        p.add(a, b, c);                                   // lattice point
-        p.add(a + 1e-3f, b - 1e-3f, c + frac(rng));       // near planes
+        p.add(a, b, c);                              // lattice point
+        p.add(a + 1e-3f, b - 1e-3f, c + frac(rng));  // near planes
         p.add(a - 1e-3f, b + frac(rng), c + 1e-3f);
         p.add(std::nextafter(a, -1e9f), std::nextafter(b, 1e9f), c);
         p.add(a + frac(rng), b + 1e-3f, c - 1e-3f);
     }
     const float nan = std::numeric_limits<float>::quiet_NaN();
     const float inf = std::numeric_limits<float>::infinity();
-    const float specials[] = {0.0f,    -0.0f,       1e-40f,       -1e-40f,      1e-30f,
-                              -1e-7f,  0x1p24f,     0x1p24f + 2,  -0x1p24f - 6, 0x1p31f,
-                              -0x1p31f, 0x1p31f - 128, 3.0e9f,    -3.0e9f,      1.0e30f,
-                              -3.0e38f, 255.999f,   256.0f,       -256.0f,      nan,
-                              inf,     -inf};
+    const float specials[] = {0.0f,         -0.0f,   1e-40f,   -1e-40f,       1e-30f, -1e-7f,  0x1p24f, 0x1p24f + 2,
+                              -0x1p24f - 6, 0x1p31f, -0x1p31f, 0x1p31f - 128, 3.0e9f, -3.0e9f, 1.0e30f, -3.0e38f,
+                              255.999f,     256.0f,  -256.0f,  nan,           inf,    -inf};
     for (float s : specials)
         for (float t : {0.5f, -7.25f, 123.456f}) {
             p.add(s, t, 0.3f);
@@ -107,10 +105,14 @@ TEST_CASE("simd targets list the best first and ScopedSimdTarget forces and rest
         // The noise module is compiled for the same targets: its code runs on the forced one.
         const std::string lookup = wc::noise_lookup_name();
         INFO("noise lookup: " << lookup);
-        if (std::string(t.name) == "AVX3_DL") CHECK(lookup == "byte permutes in registers (vpermi2b)");
-        else if (std::string(t.name) == "AVX3") CHECK(lookup == "word permutes in registers (vpermi2w)");
-        else if (std::string(t.name) == "SCALAR") CHECK(lookup == "scalar hash from pair tables, scalar floats");
-        else CHECK(lookup == "scalar hash from pair tables, vector floats");
+        if (std::string(t.name) == "AVX3_DL")
+            CHECK(lookup == "byte permutes in registers (vpermi2b)");
+        else if (std::string(t.name) == "AVX3")
+            CHECK(lookup == "word permutes in registers (vpermi2w)");
+        else if (std::string(t.name) == "SCALAR")
+            CHECK(lookup == "scalar hash from pair tables, scalar floats");
+        else
+            CHECK(lookup == "scalar hash from pair tables, vector floats");
     }
     CHECK(wc::active_simd_target().id == targets.front().id);
     {
@@ -146,14 +148,15 @@ TEST_CASE("noise3_batch_simd is bit-exact to noise3 on random points on every ta
             const long bad = first_mismatch(out, ref);
             INFO("first mismatch " << bad);
             if (bad >= 0)
-                INFO("at (" << p->x[bad] << ", " << p->y[bad] << ", " << p->z[bad] << "): simd "
-                            << out[bad] << " scalar " << ref[bad]);
+                INFO("at (" << p->x[bad] << ", " << p->y[bad] << ", " << p->z[bad] << "): simd " << out[bad]
+                            << " scalar " << ref[bad]);
             CHECK(bad == -1);
         }
     });
 }
 
-TEST_CASE("noise3_batch_simd is bit-exact at lattice points and near planes and huge or non-finite input", "[noise_simd]") {
+TEST_CASE("noise3_batch_simd is bit-exact at lattice points and near planes and huge or non-finite input",
+          "[noise_simd]") {
     const Points p = edge_points();
     std::vector<float> ref(p.size());
     for (size_t k = 0; k < p.size(); ++k) ref[k] = wc::noise3(p.x[k], p.y[k], p.z[k]);
@@ -162,8 +165,8 @@ TEST_CASE("noise3_batch_simd is bit-exact at lattice points and near planes and 
         wc::noise3_batch_simd(p.x.data(), p.y.data(), p.z.data(), out.data(), p.size());
         const long bad = first_mismatch(out, ref);
         if (bad >= 0)
-            INFO("at (" << p.x[bad] << ", " << p.y[bad] << ", " << p.z[bad] << "): simd "
-                        << out[bad] << " scalar " << ref[bad]);
+            INFO("at (" << p.x[bad] << ", " << p.y[bad] << ", " << p.z[bad] << "): simd " << out[bad] << " scalar "
+                        << ref[bad]);
         CHECK(bad == -1);
     });
 }
@@ -180,8 +183,7 @@ TEST_CASE("noise3_batch_simd handles odd batch lengths and misaligned pointers",
                 float* o = out.data() + guard + shift;
                 wc::noise3_batch_simd(p.x.data() + shift, p.y.data() + shift, p.z.data() + shift, o, n);
                 bool ok = true;
-                for (size_t k = 0; k < n; ++k)
-                    ok &= o[k] == wc::noise3(p.x[k + shift], p.y[k + shift], p.z[k + shift]);
+                for (size_t k = 0; k < n; ++k) ok &= o[k] == wc::noise3(p.x[k + shift], p.y[k + shift], p.z[k + shift]);
                 CHECK(ok);
                 for (size_t k = 0; k < guard + shift; ++k) CHECK(out[k] == 777.0f);
                 for (size_t k = guard + shift + n; k < out.size(); ++k) CHECK(out[k] == 777.0f);
@@ -198,8 +200,7 @@ TEST_CASE("noise3_lattice_batch_simd is bit-exact to noise3_lattice for any offs
             INFO("offset " << i << " " << iy << " " << iz);
             std::vector<float> out(p.size()), ref(p.size());
             wc::noise3_lattice_batch_simd(i, iy, iz, p.x.data(), p.y.data(), p.z.data(), out.data(), p.size());
-            for (size_t k = 0; k < p.size(); ++k)
-                ref[k] = wc::noise3_lattice(i, iy, iz, p.x[k], p.y[k], p.z[k]);
+            for (size_t k = 0; k < p.size(); ++k) ref[k] = wc::noise3_lattice(i, iy, iz, p.x[k], p.y[k], p.z[k]);
             CHECK(first_mismatch(out, ref) == -1);
         }
     });

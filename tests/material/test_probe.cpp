@@ -271,9 +271,8 @@ TEST_CASE("probe SH9 irradiance of a constant environment is pi L", "[probe]") {
 // -0.016) and pi / 4 - 5 pi / 128, so the stated tolerance is 0.02 (about 1% of its peak).
 TEST_CASE("probe SH9 irradiance of linear and cosine environments matches the analytic integral", "[probe]") {
     const glm::vec3 b(0.3f, -0.2f, 0.5f);
-    const wc::SH9 linear = wc::project_sh9(level_from(32, [&](glm::vec3 l) {
-        return glm::vec3(1.0f + (b.x * l.x + b.y * l.y + b.z * l.z), 2.0f, 1.0f - l.y);
-    }));
+    const wc::SH9 linear = wc::project_sh9(level_from(
+        32, [&](glm::vec3 l) { return glm::vec3(1.0f + (b.x * l.x + b.y * l.y + b.z * l.z), 2.0f, 1.0f - l.y); }));
     std::mt19937 rng(3);
     std::uniform_real_distribution<float> s(-1.0f, 1.0f);
     for (int k = 0; k < 100; ++k) {
@@ -354,13 +353,14 @@ TEST_CASE("probe Karis analytic env BRDF is close to the LUT", "[probe]") {
             CHECK(a.x + a.y <= 1.0f);
         }
     const double mean = sum / count;
-    WARN("Karis fit vs LUT: max |diff| " << worst << " mean " << mean << " for n.v >= 0.1; max "
-                                         << worst_grazing << " below; max " << worst_smooth << " at R = 0");
+    WARN("Karis fit vs LUT: max |diff| " << worst << " mean " << mean << " for n.v >= 0.1; max " << worst_grazing
+                                         << " below; max " << worst_smooth << " at R = 0");
     CHECK(worst <= 0.30f);
     CHECK(mean <= 0.12);
     CHECK(worst_grazing <= 0.45f);
     CHECK(worst_smooth <= 0.05f);
-    const glm::vec2 nan = wc::env_brdf_analytic(std::numeric_limits<float>::quiet_NaN(), std::numeric_limits<float>::quiet_NaN());
+    const glm::vec2 nan =
+        wc::env_brdf_analytic(std::numeric_limits<float>::quiet_NaN(), std::numeric_limits<float>::quiet_NaN());
     CHECK(std::isfinite(nan.x));
     CHECK(std::isfinite(nan.y));
 }
@@ -482,7 +482,8 @@ TEST_CASE("probe lighting of a constant environment", "[probe]") {
         diffuse_only.specular = nullptr;
         const float k_d = 0.7f;
         std::vector<float> r(batch.n, 0.0f), g(batch.n, 0.0f), b(batch.n, 0.0f);
-        wc::probe_lighting_batch_reference(diffuse_only, batch.inputs(0, batch.n, k_d, 1.0f), r.data(), g.data(), b.data());
+        wc::probe_lighting_batch_reference(diffuse_only, batch.inputs(0, batch.n, k_d, 1.0f), r.data(), g.data(),
+                                           b.data());
         for (size_t k = 0; k < batch.n; ++k) {
             CHECK(r[k] == Approx(k_d * batch.cr[k] * L.x).epsilon(1e-5));
             CHECK(g[k] == Approx(k_d * batch.cg[k] * L.y).epsilon(1e-5));
@@ -504,8 +505,9 @@ TEST_CASE("probe lighting of a constant environment", "[probe]") {
             n = unit(n), v = unit(v);
             const float nv = std::max(n.x * v.x + n.y * v.y + n.z * v.z, wc::kMinNdotV);
             const float rough = std::isnan(batch.rough[k]) ? 0.0f : std::clamp(batch.rough[k], 0.0f, 1.0f);
-            const glm::vec2 sb = mode == wc::EnvBrdfMode::SplitSum ? wc::env_brdf_split_sum(wc::env_brdf_lut(), nv, rough)
-                                                                   : wc::env_brdf_analytic(nv, rough);
+            const glm::vec2 sb = mode == wc::EnvBrdfMode::SplitSum
+                                     ? wc::env_brdf_split_sum(wc::env_brdf_lut(), nv, rough)
+                                     : wc::env_brdf_analytic(nv, rough);
             const float env = k_s * (0.08f * batch.spec[k] * sb.x + sb.y);
             CHECK(r[k] == Approx(1.0f + k_d * batch.cr[k] * L.x + L.x * env).epsilon(1e-5));
             CHECK(g[k] == Approx(2.0f + k_d * batch.cg[k] * L.y + L.y * env).epsilon(1e-5));
@@ -529,7 +531,8 @@ TEST_CASE("probe lighting stays finite for degenerate inputs and empty probes", 
         std::vector<float> r(batch.n, 0.0f), g(batch.n, 0.0f), b(batch.n, 0.0f);
         wc::probe_lighting_batch_reference(*view, batch.inputs(0, batch.n), r.data(), g.data(), b.data());
         bool finite = true;
-        for (size_t k = 0; k < batch.n; ++k) finite &= std::isfinite(r[k]) && std::isfinite(g[k]) && std::isfinite(b[k]);
+        for (size_t k = 0; k < batch.n; ++k)
+            finite &= std::isfinite(r[k]) && std::isfinite(g[k]) && std::isfinite(b[k]);
         CHECK(finite);
     }
     // A zero normal takes the view vector, as the shading kernel does: same result as n = v.
@@ -611,7 +614,8 @@ TEST_CASE("probe lighting timing scalar vs SIMD", "[.probe_bench]") {
         }
         return best / double(batch.n) * 1e9;
     };
-    const double scalar = time([&] { wc::probe_lighting_batch_reference(probe.view, in, r.data(), g.data(), b.data()); });
+    const double scalar =
+        time([&] { wc::probe_lighting_batch_reference(probe.view, in, r.data(), g.data(), b.data()); });
     std::printf("probe_lighting_batch_reference scalar: %.1f ns/point\n", scalar);
     for (const wc::SimdTarget& t : wc::supported_simd_targets()) {
         const wc::ScopedSimdTarget scope(t);

@@ -91,7 +91,8 @@ struct Outputs {
     }
     std::vector<std::vector<float>*> all() { return {&r, &g, &b, &mask, &cr, &cg, &cb, &roughness, &specular}; }
     wc::ShadeOutputs view() {
-        return {r.data(), g.data(), b.data(), mask.data(), cr.data(), cg.data(), cb.data(), roughness.data(), specular.data()};
+        return {r.data(),  g.data(),  b.data(),         mask.data(),    cr.data(),
+                cg.data(), cb.data(), roughness.data(), specular.data()};
     }
     bool all_finite() {
         bool ok = true;
@@ -100,7 +101,6 @@ struct Outputs {
         return ok;
     }
 };
-
 
 using wc::test::for_each_target;
 
@@ -300,16 +300,16 @@ TEST_CASE("mask_M_filtered_batch_simd gives the bits of mask_M_filtered on every
                 for (size_t n : {size_t(0), size_t(1), size_t(7), size_t(31), size_t(257), size_t(3000)})
                     for (size_t shift : {size_t(0), size_t(3)}) {
                         if (n + shift > batch.n + 3) continue;
-                        INFO("f " << params.f << " octaves " << params.mask_octaves << " t " << t << " n " << n << " shift " << shift);
+                        INFO("f " << params.f << " octaves " << params.mask_octaves << " t " << t << " n " << n
+                                  << " shift " << shift);
                         const size_t s = shift;
                         std::vector<float> M(n + 2, 7.0f), w(n + 1);
-                        wc::mask_M_filtered_batch_simd(params, frame, batch.u.data() + s, batch.v.data() + s,
-                                                  batch.dudx.data() + s, batch.dvdx.data() + s,
-                                                  batch.dudy.data() + s, batch.dvdy.data() + s,
-                                                  batch.px.data() + s, batch.py.data() + s,
-                                                  batch.pz.data() + s, M.data(), n);
+                        wc::mask_M_filtered_batch_simd(
+                            params, frame, batch.u.data() + s, batch.v.data() + s, batch.dudx.data() + s,
+                            batch.dvdx.data() + s, batch.dudy.data() + s, batch.dvdy.data() + s, batch.px.data() + s,
+                            batch.py.data() + s, batch.pz.data() + s, M.data(), n);
                         wc::mask_threshold_batch_simd(params, frame, batch.px.data() + s, batch.py.data() + s,
-                                                 batch.pz.data() + s, w.data(), n);
+                                                      batch.pz.data() + s, w.data(), n);
                         bool same_given_w = true;
                         size_t differs = 0;
                         for (size_t k = 0; k < n; ++k) {
@@ -345,10 +345,13 @@ TEST_CASE("shade_wet_batch_simd with mask_filter follows shade_wet_batch_referen
                     for (size_t n : {size_t(1), size_t(7), size_t(31), size_t(257), size_t(2000)})
                         for (size_t shift : {size_t(0), size_t(3)}) {
                             if (n + shift > batch.n + 3) continue;
-                            INFO("f " << params.f << " fast " << quality.fast_smith << " t " << t << " n " << n << " shift " << shift);
+                            INFO("f " << params.f << " fast " << quality.fast_smith << " t " << t << " n " << n
+                                      << " shift " << shift);
                             Outputs simd(n), ref(n);
-                            wc::shade_wet_batch_simd(params, frame, lighting, batch.inputs(shift, n, quality), simd.view());
-                            wc::shade_wet_batch_reference(params, frame, lighting, batch.inputs(shift, n, quality), ref.view());
+                            wc::shade_wet_batch_simd(params, frame, lighting, batch.inputs(shift, n, quality),
+                                                     simd.view());
+                            wc::shade_wet_batch_reference(params, frame, lighting, batch.inputs(shift, n, quality),
+                                                          ref.view());
                             bool same = true;
                             size_t mask_differs = 0;
                             for (size_t k = 0; k < n; ++k) {
@@ -387,13 +390,15 @@ TEST_CASE("quality options keep every output finite for hostile input", "[qualit
             };
             Outputs ref(batch.n), dry(batch.n);
             wc::shade_wet_batch_reference(params, frame, lighting, batch.inputs(0, batch.n, quality), ref.view());
-            wc::shade_dry_batch_reference(wc::DryParams{0.0f, 1.0f, 1.0f, 1.0f}, lighting, batch.inputs(0, batch.n, quality), dry.view());
+            wc::shade_dry_batch_reference(wc::DryParams{0.0f, 1.0f, 1.0f, 1.0f}, lighting,
+                                          batch.inputs(0, batch.n, quality), dry.view());
             check(ref);
             CHECK(dry.all_finite());
             for_each_target([&] {
                 Outputs simd(batch.n), simd_dry(batch.n);
                 wc::shade_wet_batch_simd(params, frame, lighting, batch.inputs(0, batch.n, quality), simd.view());
-                wc::shade_dry_batch_simd(wc::DryParams{0.0f, 1.0f, 1.0f, 1.0f}, lighting, batch.inputs(0, batch.n, quality), simd_dry.view());
+                wc::shade_dry_batch_simd(wc::DryParams{0.0f, 1.0f, 1.0f, 1.0f}, lighting,
+                                         batch.inputs(0, batch.n, quality), simd_dry.view());
                 check(simd);
                 CHECK(simd_dry.all_finite());
             });

@@ -18,17 +18,14 @@ struct Batch {
     explicit Batch(size_t n, unsigned seed) {
         std::mt19937 rng(seed);
         std::uniform_real_distribution<float> unit(0.0f, 1.0f), signed_unit(-1.0f, 1.0f);
-        for (auto* a : {&u, &v, &px, &py, &pz, &nx, &ny, &nz, &vx, &vy, &vz, &br, &bg, &bb, &r, &g,
-                        &b, &mask})
+        for (auto* a : {&u, &v, &px, &py, &pz, &nx, &ny, &nz, &vx, &vy, &vz, &br, &bg, &bb, &r, &g, &b, &mask})
             a->resize(n);
         for (size_t k = 0; k < n; ++k) {
             u[k] = unit(rng), v[k] = unit(rng);
             px[k] = 2.0f * u[k] - 1.0f, py[k] = 0.3f * signed_unit(rng), pz[k] = 2.0f * v[k] - 1.0f;
             // Not unit length: the kernels normalize.
-            nx[k] = 0.4f * signed_unit(rng), ny[k] = 0.4f * signed_unit(rng) + 0.5f,
-            nz[k] = 0.4f * signed_unit(rng);
-            vx[k] = 3.0f * signed_unit(rng), vy[k] = 2.0f + 3.0f * unit(rng),
-            vz[k] = 3.0f * signed_unit(rng);
+            nx[k] = 0.4f * signed_unit(rng), ny[k] = 0.4f * signed_unit(rng) + 0.5f, nz[k] = 0.4f * signed_unit(rng);
+            vx[k] = 3.0f * signed_unit(rng), vy[k] = 2.0f + 3.0f * unit(rng), vz[k] = 3.0f * signed_unit(rng);
             br[k] = unit(rng), bg[k] = unit(rng), bb[k] = unit(rng);
         }
     }
@@ -65,13 +62,12 @@ glm::vec3 unit(float x, float y, float z) {
 }
 
 // L_o at one point from the scalar functions (spec 2.1-2.3, "analytic").
-glm::vec3 radiance(const wc::AnalyticLighting& lighting, glm::vec3 n, glm::vec3 v, glm::vec3 c,
-                   float R, float S, float k_d, float k_s) {
+glm::vec3 radiance(const wc::AnalyticLighting& lighting, glm::vec3 n, glm::vec3 v, glm::vec3 c, float R, float S,
+                   float k_d, float k_s) {
     glm::vec3 sum(0.0f);
     for (int i = 0; i < lighting.light_count; ++i) {
         const glm::vec3 f = wc::brdf_cos(n, v, lighting.to_light[i], c, R, S, k_d, k_s);
-        sum = glm::vec3(sum.x + f.x * lighting.irradiance[i].x,
-                        sum.y + f.y * lighting.irradiance[i].y,
+        sum = glm::vec3(sum.x + f.x * lighting.irradiance[i].x, sum.y + f.y * lighting.irradiance[i].y,
                         sum.z + f.z * lighting.irradiance[i].z);
     }
     const glm::vec3 la = lighting.ambient_radiance;
@@ -94,15 +90,13 @@ TEST_CASE("shade_wet_batch_reference equals the scalar functions point by point"
             for (size_t k = 0; k < count; ++k) {
                 const float D = wc::mask_D(params, {batch.u[k], batch.v[k]});
                 const glm::vec3 p(batch.px[k], batch.py[k], batch.pz[k]);
-                const float w = wc::mask_threshold(frame.time, wc::moving_term(params, frame, p),
-                                                   wc::static_term(params, p));
+                const float w =
+                    wc::mask_threshold(frame.time, wc::moving_term(params, frame, p), wc::static_term(params, p));
                 const float M = wc::mask_M(D, w);
-                const wc::SurfaceMix mix =
-                    wc::wet_surface_mix(params, M, {batch.br[k], batch.bg[k], batch.bb[k]});
-                const glm::vec3 expected =
-                    radiance(lighting, unit(batch.nx[k], batch.ny[k], batch.nz[k]),
-                             unit(batch.vx[k], batch.vy[k], batch.vz[k]), mix.color, mix.roughness,
-                             mix.specular, params.k_d, params.k_s);
+                const wc::SurfaceMix mix = wc::wet_surface_mix(params, M, {batch.br[k], batch.bg[k], batch.bb[k]});
+                const glm::vec3 expected = radiance(lighting, unit(batch.nx[k], batch.ny[k], batch.nz[k]),
+                                                    unit(batch.vx[k], batch.vy[k], batch.vz[k]), mix.color,
+                                                    mix.roughness, mix.specular, params.k_d, params.k_s);
                 INFO("count " << count << ", t " << t << ", point " << k);
                 REQUIRE(batch.mask[k] == M);
                 REQUIRE(batch.r[k] == expected.x);
@@ -126,11 +120,10 @@ TEST_CASE("shade_wet_batch_reference without a mask output and with no lights", 
     CHECK(batch.mask == sentinel);
     for (size_t k = 0; k < 9; ++k) {
         const glm::vec3 p(batch.px[k], batch.py[k], batch.pz[k]);
-        const float M = wc::mask_M(wc::mask_D(params, {batch.u[k], batch.v[k]}),
-                                   wc::mask_threshold(frame.time, wc::moving_term(params, frame, p),
-                                                      wc::static_term(params, p)));
-        const glm::vec3 c =
-            wc::wet_surface_mix(params, M, {batch.br[k], batch.bg[k], batch.bb[k]}).color;
+        const float M =
+            wc::mask_M(wc::mask_D(params, {batch.u[k], batch.v[k]}),
+                       wc::mask_threshold(frame.time, wc::moving_term(params, frame, p), wc::static_term(params, p)));
+        const glm::vec3 c = wc::wet_surface_mix(params, M, {batch.br[k], batch.bg[k], batch.bb[k]}).color;
         REQUIRE(batch.r[k] == 0.5f * c.x);  // L_a C only
         REQUIRE(batch.g[k] == 1.0f * c.y);
         REQUIRE(batch.b[k] == 2.0f * c.z);
@@ -163,13 +156,11 @@ TEST_CASE("shade batches give no NaN for zero or non-finite normals and view vec
     // both zero give n = v = +z.
     const auto expected_at = [&](size_t k, glm::vec3 n, glm::vec3 v) {
         const glm::vec3 p(batch.px[k], batch.py[k], batch.pz[k]);
-        const float M = wc::mask_M(wc::mask_D(params, {batch.u[k], batch.v[k]}),
-                                   wc::mask_threshold(frame.time, wc::moving_term(params, frame, p),
-                                                      wc::static_term(params, p)));
-        const wc::SurfaceMix mix =
-            wc::wet_surface_mix(params, M, {batch.br[k], batch.bg[k], batch.bb[k]});
-        return radiance(lighting, n, v, mix.color, mix.roughness, mix.specular, params.k_d,
-                        params.k_s);
+        const float M =
+            wc::mask_M(wc::mask_D(params, {batch.u[k], batch.v[k]}),
+                       wc::mask_threshold(frame.time, wc::moving_term(params, frame, p), wc::static_term(params, p)));
+        const wc::SurfaceMix mix = wc::wet_surface_mix(params, M, {batch.br[k], batch.bg[k], batch.bb[k]});
+        return radiance(lighting, n, v, mix.color, mix.roughness, mix.specular, params.k_d, params.k_s);
     };
     const glm::vec3 v0 = unit(batch.vx[0], batch.vy[0], batch.vz[0]);
     CHECK(batch.r[0] == expected_at(0, v0, v0).x);
@@ -197,11 +188,9 @@ TEST_CASE("shade_dry_batch_reference is the BRDF with C = B and the dry roughnes
         Batch batch(count, unsigned(count));
         wc::shade_dry_batch_reference(dry, lighting, batch.inputs(), batch.outputs());
         for (size_t k = 0; k < count; ++k) {
-            const glm::vec3 expected =
-                radiance(lighting, unit(batch.nx[k], batch.ny[k], batch.nz[k]),
-                         unit(batch.vx[k], batch.vy[k], batch.vz[k]),
-                         {batch.br[k], batch.bg[k], batch.bb[k]}, dry.roughness, dry.specular,
-                         dry.k_d, dry.k_s);
+            const glm::vec3 expected = radiance(
+                lighting, unit(batch.nx[k], batch.ny[k], batch.nz[k]), unit(batch.vx[k], batch.vy[k], batch.vz[k]),
+                {batch.br[k], batch.bg[k], batch.bb[k]}, dry.roughness, dry.specular, dry.k_d, dry.k_s);
             REQUIRE(batch.r[k] == expected.x);
             REQUIRE(batch.g[k] == expected.y);
             REQUIRE(batch.b[k] == expected.z);
@@ -216,8 +205,7 @@ TEST_CASE("a wet batch where nothing is wet equals the dry batch with J and Y", 
     const wc::AnalyticLighting lighting = two_lights();
     Batch wet(33, 2), dry(33, 2);
     // t = -10 puts w below 0 everywhere: M = 0, so C = B, R = J, S = Y exactly.
-    wc::shade_wet_batch_reference(params, wc::make_wet_frame(params, -10.0), lighting, wet.inputs(),
-                        wet.outputs());
+    wc::shade_wet_batch_reference(params, wc::make_wet_frame(params, -10.0), lighting, wet.inputs(), wet.outputs());
     wc::DryParams as_dry{params.roughness_dry, params.specular_dry, params.k_d, params.k_s};
     wc::shade_dry_batch_reference(as_dry, lighting, dry.inputs(), dry.outputs());
     CHECK(wet.mask == std::vector<float>(33, 0.0f));

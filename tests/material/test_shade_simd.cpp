@@ -27,8 +27,7 @@ struct Batch {
     Batch(size_t count, unsigned seed) : n(count) {
         std::mt19937 rng(seed);
         std::uniform_real_distribution<float> unit(0.0f, 1.0f), signed_unit(-1.0f, 1.0f);
-        for (auto* a : {&u, &v, &px, &py, &pz, &nx, &ny, &nz, &vx, &vy, &vz, &br, &bg, &bb})
-            a->resize(count + kGuard);
+        for (auto* a : {&u, &v, &px, &py, &pz, &nx, &ny, &nz, &vx, &vy, &vz, &br, &bg, &bb}) a->resize(count + kGuard);
         const float nan = std::numeric_limits<float>::quiet_NaN();
         const float inf = std::numeric_limits<float>::infinity();
         for (size_t k = 0; k < count + kGuard; ++k) {
@@ -44,8 +43,8 @@ struct Batch {
                 case 13: nx[k] = ny[k] = nz[k] = 0.0f, vx[k] = vy[k] = vz[k] = 0.0f; break;
                 case 17: ny[k] = nan; break;
                 case 21: vz[k] = inf; break;
-                case 25: nx[k] = 3e19f, ny[k] = 3e19f; break;       // |n|^2 overflows
-                case 29: vx[k] = 1e-16f, vy[k] = vz[k] = 0.0f; break; // |v|^2 underflows the bound
+                case 25: nx[k] = 3e19f, ny[k] = 3e19f; break;                    // |n|^2 overflows
+                case 29: vx[k] = 1e-16f, vy[k] = vz[k] = 0.0f; break;            // |v|^2 underflows the bound
                 case 33: nx[k] = -vx[k], ny[k] = -vy[k], nz[k] = -vz[k]; break;  // back-facing
                 default: break;
             }
@@ -84,7 +83,6 @@ struct Outputs {
     }
 };
 
-
 using wc::test::for_each_target;
 
 }  // namespace
@@ -109,8 +107,8 @@ TEST_CASE("shade_dry_batch_simd is bit-exact to shade_dry_batch_reference", "[sh
                         wc::shade_dry_batch_reference(params, lighting, batch.inputs(shift, n), ref.view(true));
                         bool same = true;
                         for (size_t k = 0; k < simd.r.size(); ++k)
-                            same &= simd.r[k] == ref.r[k] && simd.g[k] == ref.g[k] &&
-                                    simd.b[k] == ref.b[k] && simd.mask[k] == ref.mask[k];
+                            same &= simd.r[k] == ref.r[k] && simd.g[k] == ref.g[k] && simd.b[k] == ref.b[k] &&
+                                    simd.mask[k] == ref.mask[k];
                         CHECK(same);
                         CHECK(simd.guards_intact(n));
                     }
@@ -134,10 +132,12 @@ TEST_CASE("shade_wet_batch_simd is bit-exact to shade_wet_batch_reference where 
                     for (size_t n : {size_t(0), size_t(1), size_t(7), size_t(31), size_t(257), size_t(3000)})
                         for (size_t shift : {0, 3}) {
                             if (n + shift > batch.n + kGuard) continue;
-                            INFO("t " << t << " f " << params.f << " lights " << light_count << " n " << n << " shift " << shift);
+                            INFO("t " << t << " f " << params.f << " lights " << light_count << " n " << n << " shift "
+                                      << shift);
                             Outputs simd(n, shift), ref(n, shift);
                             wc::shade_wet_batch_simd(params, frame, lighting, batch.inputs(shift, n), simd.view(true));
-                            wc::shade_wet_batch_reference(params, frame, lighting, batch.inputs(shift, n), ref.view(true));
+                            wc::shade_wet_batch_reference(params, frame, lighting, batch.inputs(shift, n),
+                                                          ref.view(true));
                             bool same = true;
                             size_t mask_differs = 0;
                             for (size_t k = 0; k < simd.r.size(); ++k) {
@@ -153,7 +153,8 @@ TEST_CASE("shade_wet_batch_simd is bit-exact to shade_wet_batch_reference where 
                             CHECK(simd.guards_intact(n));
                             // Without a mask output the colours are the same.
                             Outputs nomask(n, shift);
-                            wc::shade_wet_batch_simd(params, frame, lighting, batch.inputs(shift, n), nomask.view(false));
+                            wc::shade_wet_batch_simd(params, frame, lighting, batch.inputs(shift, n),
+                                                     nomask.view(false));
                             CHECK(nomask.r == simd.r);
                             CHECK(nomask.b == simd.b);
                         }

@@ -98,8 +98,8 @@ TEST_CASE("w_P(t) is n01 - n01^f at t = 0 and everything is wet past t = 2", "[w
         const glm::vec3 p(coord(rng), coord(rng), coord(rng));
         const float stat = wc::static_term(params, p);
         // At t = 0 the moving and static terms read the same noise, x = n01(F_a p).
-        const float x = wc::n01(wc::noise3(params.anim_frequency * p.x, params.anim_frequency * p.y,
-                                           params.anim_frequency * p.z));
+        const float x =
+            wc::n01(wc::noise3(params.anim_frequency * p.x, params.anim_frequency * p.y, params.anim_frequency * p.z));
         REQUIRE(wc::moving_term(params, t0, p) == x);
         REQUIRE(std::fabs(stat - x * x) <= 1e-7f);  // powf need not round x^2 exactly
         const float w = wc::mask_threshold(t0.time, wc::moving_term(params, t0, p), stat);
@@ -126,8 +126,7 @@ TEST_CASE("static_term is n01 to the power f and 1 when f = 0", "[wet]") {
     CHECK(wc::static_term(params, p) == 1.0f);
     CHECK(wc::static_term_double(params, p.x, p.y, p.z) == 1.0);
     params.f = 5.5f;
-    CHECK(std::fabs(wc::static_term(params, p) - wc::static_term_double(params, p.x, p.y, p.z)) <
-          2e-6);
+    CHECK(std::fabs(wc::static_term(params, p) - wc::static_term_double(params, p.x, p.y, p.z)) < 2e-6);
     // F_a p on the lattice: n01 = 0.5.
     params.f = 2.0f;
     CHECK(wc::static_term(params, {0.0f, 0.0f, 0.0f}) == 0.25f);
@@ -142,8 +141,7 @@ TEST_CASE("make_wet_frame splits F_a s t in double", "[wet]") {
         CHECK(frame.time == float(t));
         const double drift[3] = {params.drift.x, params.drift.y, params.drift.z};
         for (int i = 0; i < 3; ++i) {
-            const wc::LatticeSplit expected =
-                wc::split_lattice(double(params.anim_frequency) * drift[i] * t);
+            const wc::LatticeSplit expected = wc::split_lattice(double(params.anim_frequency) * drift[i] * t);
             CHECK(frame.offset_i[i] == expected.i);
             CHECK(frame.offset_f[i] == expected.frac);
         }
@@ -159,8 +157,8 @@ TEST_CASE("the moving term stays accurate and smooth at t = 1e6", "[wet]") {
         double worst = 0.0;
         for (int k = 0; k < 2000; ++k) {
             const glm::vec3 p(coord(rng), coord(rng), coord(rng));
-            worst = std::max(worst, std::fabs(wc::moving_term(params, frame, p) -
-                                              wc::moving_term_double(params, t, p.x, p.y, p.z)));
+            worst = std::max(
+                worst, std::fabs(wc::moving_term(params, frame, p) - wc::moving_term_double(params, t, p.x, p.y, p.z)));
         }
         INFO("t = " << t << ": max |float - double| = " << worst);
         CHECK(worst < 2e-6);
@@ -189,9 +187,8 @@ TEST_CASE("the moving term stays accurate and smooth at t = 1e6", "[wet]") {
             previous_d = now_d;
         }
     }
-    INFO("mean |step|: float " << sum_float / (4 * points) << ", double "
-                               << sum_double / (4 * points) << "; worst step difference "
-                               << worst_step << "; steps that moved " << moved << " of "
+    INFO("mean |step|: float " << sum_float / (4 * points) << ", double " << sum_double / (4 * points)
+                               << "; worst step difference " << worst_step << "; steps that moved " << moved << " of "
                                << 4 * points);
     CHECK(sum_double / (4 * points) > 1e-4);  // the steps are large enough to measure
     CHECK(std::fabs(sum_float - sum_double) < 0.02 * sum_double);
@@ -215,19 +212,18 @@ TEST_CASE("the wet share of a plane grows with t as spec 2.2 says (about 3% 58% 
                 const float u = (i + 0.5f) / n, v = (j + 0.5f) / n;
                 const glm::vec3 p(2.0f * u - 1.0f, 0.3f, 2.0f * v - 1.0f);
                 const float D = wc::mask_D(params, {u, v});
-                const float w = wc::mask_threshold(frame.time, wc::moving_term(params, frame, p),
-                                                   wc::static_term(params, p));
+                const float w =
+                    wc::mask_threshold(frame.time, wc::moving_term(params, frame, p), wc::static_term(params, p));
                 if (wc::mask_M(D, w) > 0.0f) ++wet;
                 const double Dd = wc::mask_D_double(params, u, v);
-                const double wd =
-                    (times[ti] + wc::moving_term_double(params, times[ti], p.x, p.y, p.z)) -
-                    wc::static_term_double(params, p.x, p.y, p.z);
+                const double wd = (times[ti] + wc::moving_term_double(params, times[ti], p.x, p.y, p.z)) -
+                                  wc::static_term_double(params, p.x, p.y, p.z);
                 if (wc::mask_M_double(Dd, wd) > 0.0) ++wet_double;
             }
         const double share = double(wet) / (double(n) * n);
         const double share_double = double(wet_double) / (double(n) * n);
-        WARN("wet share at t = " << times[ti] << ": " << 100.0 * share << "% (double path "
-                                 << 100.0 * share_double << "%)");
+        WARN("wet share at t = " << times[ti] << ": " << 100.0 * share << "% (double path " << 100.0 * share_double
+                                 << "%)");
         CHECK(share >= lower[ti]);
         CHECK(share <= upper[ti]);
         CHECK(share > previous);

@@ -10,38 +10,21 @@
 
 namespace {
 
-bool same(const wc::WetParams& a, const wc::WetParams& b) {
-    return std::memcmp(&a, &b, sizeof a) == 0;
-}
+bool same(const wc::WetParams& a, const wc::WetParams& b) { return std::memcmp(&a, &b, sizeof a) == 0; }
 
-bool starts_with(const std::string& s, const std::string& prefix) {
-    return s.rfind(prefix, 0) == 0;
-}
+bool starts_with(const std::string& s, const std::string& prefix) { return s.rfind(prefix, 0) == 0; }
 
 }  // namespace
 
 TEST_CASE("wet_param_names are the glTF extras.wet_cloth fields in order", "[params]") {
     // shared/bench/drape.gltf, materials[cloth].extras.wet_cloth, less "time" (a scene value).
-    const std::vector<std::string_view> expected = {"mask_frequency",
-                                                    "mask_octaves",
-                                                    "mask_gain",
-                                                    "anim_frequency",
-                                                    "drift",
-                                                    "f",
-                                                    "dark_color",
-                                                    "beta",
-                                                    "roughness_dry",
-                                                    "roughness_wet",
-                                                    "specular_dry",
-                                                    "specular_wet",
-                                                    "k_d",
-                                                    "k_s"};
+    const std::vector<std::string_view> expected = {
+        "mask_frequency", "mask_octaves",  "mask_gain",     "anim_frequency", "drift",        "f",   "dark_color",
+        "beta",           "roughness_dry", "roughness_wet", "specular_dry",   "specular_wet", "k_d", "k_s"};
     CHECK(wc::wet_param_names() == expected);
 }
 
-TEST_CASE("the defaults are valid", "[params]") {
-    CHECK(wc::validate_wet_params(wc::WetParams{}) == "");
-}
+TEST_CASE("the defaults are valid", "[params]") { CHECK(wc::validate_wet_params(wc::WetParams{}) == ""); }
 
 TEST_CASE("set_wet_param accepts valid numbers and vectors", "[params]") {
     wc::WetParams params;
@@ -75,9 +58,8 @@ TEST_CASE("set_wet_param accepts valid numbers and vectors", "[params]") {
 TEST_CASE("every parameter round-trips its default through set_wet_param", "[params]") {
     const wc::WetParams defaults;
     wc::WetParams params;
-    const std::vector<std::string> texts = {
-        "24",  "2",   "0.5",  "3",   "0.3,0.2,0.1", "2", "0.02,0.02,0.025",
-        "0.6", "0.9", "0.15", "0.3", "1",           "1", "1"};
+    const std::vector<std::string> texts = {"24",  "2",   "0.5",  "3",   "0.3,0.2,0.1", "2", "0.02,0.02,0.025",
+                                            "0.6", "0.9", "0.15", "0.3", "1",           "1", "1"};
     REQUIRE(texts.size() == wc::wet_param_names().size());
     for (size_t i = 0; i < texts.size(); ++i) {
         const std::string_view name = wc::wet_param_names()[i];
@@ -145,8 +127,7 @@ TEST_CASE("set_wet_param refuses bad text and leaves the parameter unchanged", "
         CHECK(same(params, before));
     }
     wc::WetParams params;
-    CHECK(wc::set_wet_param(params, "mask_octaves", "2.5") ==
-          "mask_octaves: expected an integer in [1, 8], got '2.5'");
+    CHECK(wc::set_wet_param(params, "mask_octaves", "2.5") == "mask_octaves: expected an integer in [1, 8], got '2.5'");
     CHECK(wc::set_wet_param(params, "mask_frequency", "0") ==
           "mask_frequency: expected a number in (0, 10000], got '0'");
     CHECK(wc::set_wet_param(params, "drift", "1,2") ==

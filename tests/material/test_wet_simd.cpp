@@ -67,8 +67,7 @@ std::vector<wc::WetParams> parameter_sets() {
 TEST_CASE("mask_D_batch_simd is bit-exact to mask_D on every target", "[wet_simd]") {
     const Batch b = random_batch(1, 2051);
     for (const wc::WetParams& params : parameter_sets()) {
-        INFO("F_m " << params.mask_frequency << " O " << params.mask_octaves << " g "
-                    << params.mask_gain);
+        INFO("F_m " << params.mask_frequency << " O " << params.mask_octaves << " g " << params.mask_gain);
         std::vector<float> ref(b.size());
         for (size_t k = 0; k < b.size(); ++k) ref[k] = wc::mask_D(params, glm::vec2(b.u[k], b.v[k]));
         for_each_target([&] {
@@ -95,8 +94,7 @@ TEST_CASE("moving_term_batch_simd is bit-exact to moving_term at small and huge 
                 ref[k] = wc::moving_term(params, frame, glm::vec3(b.px[k], b.py[k], b.pz[k]));
             for_each_target([&] {
                 std::vector<float> out(b.size());
-                wc::moving_term_batch_simd(params, frame, b.px.data(), b.py.data(), b.pz.data(), out.data(),
-                                      b.size());
+                wc::moving_term_batch_simd(params, frame, b.px.data(), b.py.data(), b.pz.data(), out.data(), b.size());
                 bool same = true;
                 for (size_t k = 0; k < b.size(); ++k) same &= out[k] == ref[k];
                 CHECK(same);
@@ -116,7 +114,8 @@ TEST_CASE("moving_term_batch_simd stays within 1e-5 of the double path at t = 1e
             wc::moving_term_batch_simd(params, frame, b.px.data(), b.py.data(), b.pz.data(), out.data(), b.size());
             double worst = 0.0;
             for (size_t k = 0; k < b.size(); ++k)
-                worst = std::max(worst, std::fabs(out[k] - wc::moving_term_double(params, t, b.px[k], b.py[k], b.pz[k])));
+                worst =
+                    std::max(worst, std::fabs(out[k] - wc::moving_term_double(params, t, b.px[k], b.py[k], b.pz[k])));
             INFO("t " << t << " max |simd - double| " << worst);
             CHECK(worst < 1e-5);
         });
@@ -129,8 +128,7 @@ TEST_CASE("static_term_batch_simd is within 1 ulp of static_term for f = 2 and b
         wc::WetParams params;
         params.f = f;
         std::vector<float> ref(b.size());
-        for (size_t k = 0; k < b.size(); ++k)
-            ref[k] = wc::static_term(params, glm::vec3(b.px[k], b.py[k], b.pz[k]));
+        for (size_t k = 0; k < b.size(); ++k) ref[k] = wc::static_term(params, glm::vec3(b.px[k], b.py[k], b.pz[k]));
         for_each_target([&] {
             std::vector<float> out(b.size());
             wc::static_term_batch_simd(params, b.px.data(), b.py.data(), b.pz.data(), out.data(), b.size());
@@ -140,8 +138,7 @@ TEST_CASE("static_term_batch_simd is within 1 ulp of static_term for f = 2 and b
                 worst = std::max(worst, ulp_distance(out[k], ref[k]));
                 differing += out[k] != ref[k];
             }
-            INFO("f " << f << ": " << differing << " of " << b.size() << " differ, by at most "
-                      << worst << " ulp");
+            INFO("f " << f << ": " << differing << " of " << b.size() << " differ, by at most " << worst << " ulp");
             if (f == 2.0f) {
                 // x * x is correctly rounded; glibc's powf(x, 2) is not always (0.82 ulp bound).
                 CHECK(worst <= 1);
@@ -161,15 +158,16 @@ TEST_CASE("mask_threshold_batch_simd is the reference arithmetic on the kernels'
             for_each_target([&] {
                 std::vector<float> w(b.size()), moving(b.size()), stat(b.size());
                 wc::mask_threshold_batch_simd(params, frame, b.px.data(), b.py.data(), b.pz.data(), w.data(), b.size());
-                wc::moving_term_batch_simd(params, frame, b.px.data(), b.py.data(), b.pz.data(), moving.data(), b.size());
+                wc::moving_term_batch_simd(params, frame, b.px.data(), b.py.data(), b.pz.data(), moving.data(),
+                                           b.size());
                 wc::static_term_batch_simd(params, b.px.data(), b.py.data(), b.pz.data(), stat.data(), b.size());
                 bool same = true;
                 double worst = 0.0;
                 for (size_t k = 0; k < b.size(); ++k) {
                     same &= w[k] == wc::mask_threshold(frame.time, moving[k], stat[k]);
                     const glm::vec3 p(b.px[k], b.py[k], b.pz[k]);
-                    const float ref = wc::mask_threshold(frame.time, wc::moving_term(params, frame, p),
-                                                         wc::static_term(params, p));
+                    const float ref =
+                        wc::mask_threshold(frame.time, wc::moving_term(params, frame, p), wc::static_term(params, p));
                     // The static term's 1-ulp budget (<= 2^-24 for values <= 1) moves w by at
                     // most that plus one rounding of w.
                     worst = std::max(worst, std::fabs(double(w[k]) - ref) /
@@ -182,7 +180,8 @@ TEST_CASE("mask_threshold_batch_simd is the reference arithmetic on the kernels'
         }
 }
 
-TEST_CASE("mask_M_batch_simd is mask_M of the kernels' D and w and differs from the reference only on print edges", "[wet_simd]") {
+TEST_CASE("mask_M_batch_simd is mask_M of the kernels' D and w and differs from the reference only on print edges",
+          "[wet_simd]") {
     const Batch b = random_batch(6, 20000);
     for (const wc::WetParams& params : parameter_sets())
         for (double t : {0.0, 0.3, 0.6, 1.5}) {
@@ -190,7 +189,8 @@ TEST_CASE("mask_M_batch_simd is mask_M of the kernels' D and w and differs from 
             for_each_target([&] {
                 const size_t n = b.size();
                 std::vector<float> M(n), D(n), w(n);
-                wc::mask_M_batch_simd(params, frame, b.u.data(), b.v.data(), b.px.data(), b.py.data(), b.pz.data(), M.data(), n);
+                wc::mask_M_batch_simd(params, frame, b.u.data(), b.v.data(), b.px.data(), b.py.data(), b.pz.data(),
+                                      M.data(), n);
                 wc::mask_D_batch_simd(params, b.u.data(), b.v.data(), D.data(), n);
                 wc::mask_threshold_batch_simd(params, frame, b.px.data(), b.py.data(), b.pz.data(), w.data(), n);
                 bool same = true;
@@ -199,8 +199,8 @@ TEST_CASE("mask_M_batch_simd is mask_M of the kernels' D and w and differs from 
                 for (size_t k = 0; k < n; ++k) {
                     same &= M[k] == wc::mask_M(D[k], w[k]);
                     const glm::vec3 p(b.px[k], b.py[k], b.pz[k]);
-                    const float w_ref = wc::mask_threshold(frame.time, wc::moving_term(params, frame, p),
-                                                           wc::static_term(params, p));
+                    const float w_ref =
+                        wc::mask_threshold(frame.time, wc::moving_term(params, frame, p), wc::static_term(params, p));
                     const float M_ref = wc::mask_M(wc::mask_D(params, glm::vec2(b.u[k], b.v[k])), w_ref);
                     if (M[k] != M_ref) {
                         ++edge_flips;

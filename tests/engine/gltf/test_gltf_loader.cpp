@@ -64,7 +64,8 @@ struct Synth {
                {"scene", 0},
                {"scenes", {{{"nodes", {0}}}}},
                {"nodes", {{{"mesh", 0}, {"name", "tri"}}}},
-               {"materials", {{{"name", "cotton"}, {"pbrMetallicRoughness", {{"baseColorFactor", {0.5, 0.5, 0.5, 1.0}}}}}}},
+               {"materials",
+                {{{"name", "cotton"}, {"pbrMetallicRoughness", {{"baseColorFactor", {0.5, 0.5, 0.5, 1.0}}}}}}},
                {"accessors", json::array()},
                {"bufferViews", json::array()}};
         const int pos = add<float>({0, 0, 0, 1, 0, 0, 0, 1, 0}, kFloat, "VEC3");
@@ -72,9 +73,10 @@ struct Synth {
         const int uv = add<float>({0, 0, 1, 0, 0, 1}, kFloat, "VEC2");
         const int idx = add<uint16_t>({0, 1, 2}, kU16, "SCALAR");
         doc["meshes"] = {{{"name", "tri"},
-                          {"primitives", {{{"attributes", {{"POSITION", pos}, {"NORMAL", nrm}, {"TEXCOORD_0", uv}}},
-                                           {"indices", idx},
-                                           {"material", 0}}}}}};
+                          {"primitives",
+                           {{{"attributes", {{"POSITION", pos}, {"NORMAL", nrm}, {"TEXCOORD_0", uv}}},
+                             {"indices", idx},
+                             {"material", 0}}}}}};
     }
 
     static int components(const std::string& type) {
@@ -174,7 +176,8 @@ void require_vec3(const glm::vec3& a, const glm::vec3& b, float eps = 1e-4f) {
 
 bool all_indices_valid(const wc::Scene& s) {
     for (const wc::Mesh& m : s.meshes) {
-        if (m.normals.size() != m.positions.size() || m.uvs.size() != m.positions.size() || m.indices.size() % 3) return false;
+        if (m.normals.size() != m.positions.size() || m.uvs.size() != m.positions.size() || m.indices.size() % 3)
+            return false;
         if (m.material < 0 || size_t(m.material) >= s.materials.size()) return false;
         for (uint32_t i : m.indices)
             if (i >= m.positions.size()) return false;
@@ -246,7 +249,8 @@ TEST_CASE("Fox: flat normals computed for a primitive without NORMAL", "[scene][
     REQUIRE(!m.posed_positions.empty());
     // Flat: the three corners of a face share its normal, which is the face's own.
     for (size_t t = 0; t < m.indices.size(); t += 3 * 37) {
-        const glm::vec3 a = m.positions[m.indices[t]], b = m.positions[m.indices[t + 1]], c = m.positions[m.indices[t + 2]];
+        const glm::vec3 a = m.positions[m.indices[t]], b = m.positions[m.indices[t + 1]],
+                        c = m.positions[m.indices[t + 2]];
         const glm::vec3 face = glm::cross(b - a, c - a);
         if (glm::length(face) < 1e-6f) continue;
         require_vec3(m.normals[m.indices[t]], glm::normalize(face), 1e-3f);
@@ -376,7 +380,8 @@ TEST_CASE("synthetic: the base triangle loads as written", "[scene][synthetic]")
         text += i + 1 < bytes.size() ? b64[(v >> 6) & 63] : '=';
         text += i + 2 < bytes.size() ? b64[v & 63] : '=';
     }
-    inline_data.doc["buffers"] = {{{"uri", "data:application/octet-stream;base64," + text}, {"byteLength", bytes.size()}}};
+    inline_data.doc["buffers"] = {
+        {{"uri", "data:application/octet-stream;base64," + text}, {"byteLength", bytes.size()}}};
     const wc::Scene d = wc::load_gltf(inline_data.write(dir, "inline"));
     REQUIRE(d.meshes[0].positions == s.meshes[0].positions);
 }
@@ -438,7 +443,8 @@ TEST_CASE("synthetic: default material, missing attributes, normalisation", "[sc
     REQUIRE(p.meshes[0].uvs[1] == glm::vec2(1.0f, 0.0f));
     REQUIRE(p.meshes[0].uvs[2].y == Approx(0.2f));
     REQUIRE(p.meshes[0].indices == std::vector<uint32_t>{2, 1, 0});
-    packed.primitive()["attributes"]["TEXCOORD_0"] = packed.add<uint16_t>({0, 0, 65535, 0, 0, 65535}, kU16, "VEC2", true);
+    packed.primitive()["attributes"]["TEXCOORD_0"] =
+        packed.add<uint16_t>({0, 0, 65535, 0, 0, 65535}, kU16, "VEC2", true);
     packed.primitive()["indices"] = packed.add<uint32_t>({0, 2, 1}, kU32, "SCALAR");
     p = wc::load_gltf(packed.write(dir, "packed16"));
     REQUIRE(p.meshes[0].uvs[2] == glm::vec2(0.0f, 1.0f));
@@ -482,9 +488,10 @@ TEST_CASE("synthetic: skinning poses the rest pose and ignores the mesh node tra
     const fs::path dir = temp("skin");
     Synth synth;
     synth.primitive()["attributes"]["JOINTS_0"] = synth.add<uint8_t>({0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0}, kU8, "VEC4");
-    synth.primitive()["attributes"]["WEIGHTS_0"] = synth.add<float>({1, 0, 0, 0, 1, 0, 0, 0, 0.5f, 0.5f, 0, 0}, kFloat, "VEC4");
+    synth.primitive()["attributes"]["WEIGHTS_0"] =
+        synth.add<float>({1, 0, 0, 0, 1, 0, 0, 0, 0.5f, 0.5f, 0, 0}, kFloat, "VEC4");
     // Joint 1's inverse bind matrix undoes its bind position (0, 0, 1).
-    const int ibm = synth.add<float>({1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1,  //
+    const int ibm = synth.add<float>({1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0,  1,  //
                                       1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, -1, 1},
                                      kFloat, "MAT4");
     synth.doc["skins"] = {{{"joints", {1, 2}}, {"inverseBindMatrices", ibm}}};
@@ -515,23 +522,27 @@ TEST_CASE("synthetic: skinning poses the rest pose and ignores the mesh node tra
 TEST_CASE("synthetic: cameras and lights come from the scene's nodes", "[scene][synthetic]") {
     const fs::path dir = temp("camlight");
     Synth synth;
-    synth.doc["cameras"] = {{{"type", "orthographic"}, {"orthographic", {{"xmag", 1}, {"ymag", 1}, {"znear", 0.1}, {"zfar", 10}}}},
-                            {{"type", "perspective"}, {"perspective", {{"yfov", 0.6}, {"znear", 0.1}}}}};
+    synth.doc["cameras"] = {
+        {{"type", "orthographic"}, {"orthographic", {{"xmag", 1}, {"ymag", 1}, {"znear", 0.1}, {"zfar", 10}}}},
+        {{"type", "perspective"}, {"perspective", {{"yfov", 0.6}, {"znear", 0.1}}}}};
     synth.doc["extensionsUsed"] = {"KHR_lights_punctual"};
     synth.doc["extensions"] = {{"KHR_lights_punctual",
-                                {{"lights", {{{"type", "point"}, {"intensity", 5}}, {{"type", "directional"}, {"intensity", 2}, {"color", {1, 0.5, 0.25}}}}}}}};
+                                {{"lights",
+                                  {{{"type", "point"}, {"intensity", 5}},
+                                   {{"type", "directional"}, {"intensity", 2}, {"color", {1, 0.5, 0.25}}}}}}}};
     const glm::quat down = glm::angleAxis(glm::radians(-90.0f), glm::vec3(1, 0, 0));  // -Z turned to -Y
-    synth.doc["nodes"] = {{{"mesh", 0}, {"children", {1, 2, 3, 4}}},
-                          {{"camera", 0}},
-                          {{"camera", 1}, {"translation", {0, 0, 5}}},
-                          {{"extensions", {{"KHR_lights_punctual", {{"light", 0}}}}}},
-                          {{"extensions", {{"KHR_lights_punctual", {{"light", 1}}}}}, {"rotation", {down.x, down.y, down.z, down.w}}}};
+    synth.doc["nodes"] = {
+        {{"mesh", 0}, {"children", {1, 2, 3, 4}}},
+        {{"camera", 0}},
+        {{"camera", 1}, {"translation", {0, 0, 5}}},
+        {{"extensions", {{"KHR_lights_punctual", {{"light", 0}}}}}},
+        {{"extensions", {{"KHR_lights_punctual", {{"light", 1}}}}}, {"rotation", {down.x, down.y, down.z, down.w}}}};
     synth.doc["extras"] = {{"ambient_radiance", {0.1, 0.2, 0.3}}, {"exposure", 2.5}};
     const wc::Scene s = wc::load_gltf(synth.write(dir));
     REQUIRE(s.camera.present);  // the perspective one, after the orthographic one
     REQUIRE(s.camera.yfov == Approx(0.6f));
-    REQUIRE(s.camera.zfar == 0.0f);     // absent: infinite
-    REQUIRE(s.camera.aspect == 0.0f);   // absent: image aspect
+    REQUIRE(s.camera.zfar == 0.0f);    // absent: infinite
+    REQUIRE(s.camera.aspect == 0.0f);  // absent: image aspect
     require_vec3(glm::vec3(s.camera.world[3]), {0, 0, 5});
     REQUIRE(s.lights.size() == 1);  // the point light is skipped
     require_vec3(s.lights[0].to_light, {0, 1, 0}, 1e-5f);
@@ -547,7 +558,8 @@ TEST_CASE("synthetic: wet_cloth extras and the scene time", "[scene][synthetic]"
     const fs::path dir = temp("wet");
     Synth synth;
     synth.doc["materials"].push_back({{"name", "second"}, {"extras", {{"wet_cloth", {{"time", 0.9}}}}}});
-    synth.doc["materials"][0]["extras"] = {{"wet_cloth", {{"beta", 0.25}, {"drift", {1, 2, 3}}, {"mask_octaves", 3}, {"time", 0.7}}}};
+    synth.doc["materials"][0]["extras"] = {
+        {"wet_cloth", {{"beta", 0.25}, {"drift", {1, 2, 3}}, {"mask_octaves", 3}, {"time", 0.7}}}};
     const wc::Scene s = wc::load_gltf(synth.write(dir));
     REQUIRE(s.materials[0].wet);
     REQUIRE(s.materials[0].wet_params.beta == 0.25f);
@@ -660,7 +672,8 @@ TEST_CASE("hostile: URIs outside the scene folder or with other schemes", "[scen
         s.doc["buffers"] = {{{"uri", uri}, {"byteLength", s.bin.size()}}};
         return s.write(dir / "sub", name);
     };
-    require_error(with_buffer_uri("../outside.bin", "dotdot"), {"buffer 0 uri '../outside.bin' is outside the scene folder"});
+    require_error(with_buffer_uri("../outside.bin", "dotdot"),
+                  {"buffer 0 uri '../outside.bin' is outside the scene folder"});
     require_error(with_buffer_uri("a/../../outside.bin", "nested"), {"is outside the scene folder"});
     require_error(with_buffer_uri("%2e%2e/outside.bin", "percent"), {"is outside the scene folder"});
     require_error(with_buffer_uri((dir / "outside.bin").string(), "absolute"), {"is outside the scene folder"});
@@ -749,7 +762,8 @@ TEST_CASE("hostile: GLB containers with bad lengths", "[scene][hostile]") {
         write_bytes(dir / name, b.data(), b.size());
         return (dir / name).string();
     };
-    const uint32_t json_length = uint32_t(good[12]) | uint32_t(good[13]) << 8 | uint32_t(good[14]) << 16 | uint32_t(good[15]) << 24;
+    const uint32_t json_length = uint32_t(good[12]) | uint32_t(good[13]) << 8 | uint32_t(good[14]) << 16 |
+                                 uint32_t(good[15]) << 24;
     require_error(patched(12, 0x7ffffff0u, "json_chunk.glb"), {"chunk 0 length"});
     require_error(patched(20 + json_length, 0x7ffffff0u, "bin_chunk.glb"), {"chunk 1 length"});
     require_error(patched(20 + json_length, 4 + 8 * 1000, "bin_chunk2.glb"), {"chunk 1 length"});
@@ -818,8 +832,8 @@ TEST_CASE("hostile: missing or corrupt texture images", "[scene][hostile]") {
     missing.add_texture("nothere.png");
     require_error(missing.write(dir, "missing"), {"image 0 'nothere.png'", "no such file"});
 
-    const unsigned char junk[] = {0x89, 'P', 'N', 'G', 0x0D, 0x0A, 0x1A, 0x0A, 0, 0, 0, 13, 'I', 'H', 'D', 'R',
-                                  0, 0, 0, 4, 0, 0, 0, 4, 8, 6, 0, 0, 0, 1, 2, 3, 4, 5, 6, 7};
+    const unsigned char junk[] = {0x89, 'P', 'N', 'G', 0x0D, 0x0A, 0x1A, 0x0A, 0, 0, 0, 13, 'I', 'H', 'D', 'R', 0, 0,
+                                  0,    4,   0,   0,   0,    4,    8,    6,    0, 0, 0, 1,  2,   3,   4,   5,   6, 7};
     write_bytes(dir / "corrupt.png", junk, sizeof junk);
     Synth corrupt;
     corrupt.add_texture("corrupt.png");
@@ -878,7 +892,8 @@ TEST_CASE("the built-in scene: cloth on a form on a ground, lit and framed", "[s
         // Counter-clockwise front faces: each face agrees with its vertex normals.
         size_t disagree = 0;
         for (size_t t = 0; t < m.indices.size(); t += 3) {
-            const glm::vec3 a = m.positions[m.indices[t]], b = m.positions[m.indices[t + 1]], c = m.positions[m.indices[t + 2]];
+            const glm::vec3 a = m.positions[m.indices[t]], b = m.positions[m.indices[t + 1]],
+                            c = m.positions[m.indices[t + 2]];
             const glm::vec3 n = m.normals[m.indices[t]] + m.normals[m.indices[t + 1]] + m.normals[m.indices[t + 2]];
             if (glm::dot(glm::cross(b - a, c - a), n) <= 0.0f) ++disagree;
         }

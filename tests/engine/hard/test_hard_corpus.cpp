@@ -42,7 +42,7 @@ constexpr bool kSanitized = false;
 // Issue 7: each bad file is refused within 5 seconds and bounded memory. Under ASan the app
 // runs several times slower and its shadow memory counts in the RSS.
 constexpr double kSecondsLimit = kSanitized ? 20.0 : 5.0;
-constexpr long kMaxRssKb = kSanitized ? 1536L * 1024 : 512L * 1024;  // a whole app process
+constexpr long kMaxRssKb = kSanitized ? 1536L * 1024 : 512L * 1024;     // a whole app process
 constexpr long kMaxGrowthKb = kSanitized ? 1024L * 1024 : 256L * 1024;  // one load, in process
 
 // A field of /proc/self/status in KiB ("VmRSS", "VmHWM"), -1 when unknown.
@@ -128,11 +128,12 @@ TEST_CASE("corpus: every hostile scene is one wc::Error line naming the file and
         for (const wc::hard::File& f : c.files) bytes += f.bytes.size();
         CHECK(growth < kMaxGrowthKb + long(8 * bytes / 1024));
     }
-    WARN("in process: slowest refusal " << slowest_name << " " << slowest << " s, largest peak RSS growth " << largest_name
-                                        << " " << largest / 1024 << " MiB");
+    WARN("in process: slowest refusal " << slowest_name << " " << slowest << " s, largest peak RSS growth "
+                                        << largest_name << " " << largest / 1024 << " MiB");
 }
 
-TEST_CASE("corpus: through the app hostile scenes exit 1 with one line within 5 s and bounded memory", "[hard][corpus][app]") {
+TEST_CASE("corpus: through the app hostile scenes exit 1 with one line within 5 s and bounded memory",
+          "[hard][corpus][app]") {
     const fs::path root = wc::test::temp_dir("corpus-app");
     double slowest = 0.0;
     long largest = 0;
@@ -151,8 +152,8 @@ TEST_CASE("corpus: through the app hostile scenes exit 1 with one line within 5 
         const fs::path out = root / (c.name + ".png");
         INFO(c.name << ": " << c.what);
         const wc::hard::RunResult r = wc::hard::run_process(
-            {WETCLOTH_APP_PATH, "render", scene.string(), "--size", "16x16", "--threads", "1", "--out", out.string()}, "",
-            kSecondsLimit + 10.0);
+            {WETCLOTH_APP_PATH, "render", scene.string(), "--size", "16x16", "--threads", "1", "--out", out.string()},
+            "", kSecondsLimit + 10.0);
         INFO("exit " << r.exit_code << ", signal " << r.signal << ", " << r.seconds << " s, " << r.max_rss_kb
                      << " KiB; stderr: " << r.err);
         CHECK(!r.timed_out);
@@ -173,8 +174,8 @@ TEST_CASE("corpus: through the app hostile scenes exit 1 with one line within 5 
         if (r.max_rss_kb > largest) largest = r.max_rss_kb, largest_name = c.name;
     }
     CHECK(ran >= 30);
-    WARN("through the app (" << ran << " cases): slowest " << slowest_name << " " << slowest << " s, largest peak RSS " << largest_name << " "
-                                     << largest / 1024 << " MiB");
+    WARN("through the app (" << ran << " cases): slowest " << slowest_name << " " << slowest << " s, largest peak RSS "
+                             << largest_name << " " << largest / 1024 << " MiB");
 }
 
 TEST_CASE("corpus: the valid seeds and the stress cases load and render a finite frame", "[hard][corpus]") {
@@ -201,7 +202,8 @@ TEST_CASE("corpus: the valid seeds and the stress cases load and render a finite
     }
 }
 
-TEST_CASE("corpus: every saved fuzz reproducer of the scene target loads or fails with one line", "[hard][corpus][fuzz]") {
+TEST_CASE("corpus: every saved fuzz reproducer of the scene target loads or fails with one line",
+          "[hard][corpus][fuzz]") {
     // tests/fuzz/regressions/scene: inputs that crashed wetcloth_fuzz_scene once, replayed the way
     // the fuzzer runs them (next to fuzz_folder_files(), rendered at 16x16 on one thread).
     const fs::path saved = fs::path(WETCLOTH_TEST_DATA_DIR) / ".." / "fuzz" / "regressions" / "scene";

@@ -62,9 +62,9 @@ wc::Frame render(const wc::Scene& scene, int width, int height) {
 // at 8bf3ab0 for 1e10 and at 6a4583e for 1e20).
 TEST_CASE("hard: quads 1e10 to 1e30 times the screen are covered exactly once or refused and counted", "[hard][clip]") {
     for (float half : {1e10f, 1e12f, 1e20f, 1e30f}) {
-        const wc::Scene scene =
-            scene_with({{-half, -half, -1}, {half, -half, -1}, {half, half, -1}, {-half, half, -1}}, {0, 1, 2, 0, 2, 3},
-                       std::vector<glm::vec3>(4, glm::vec3(0, 0, 1)), std::vector<glm::vec2>(4, glm::vec2(0.5f)));
+        const wc::Scene scene = scene_with({{-half, -half, -1}, {half, -half, -1}, {half, half, -1}, {-half, half, -1}},
+                                           {0, 1, 2, 0, 2, 3}, std::vector<glm::vec3>(4, glm::vec3(0, 0, 1)),
+                                           std::vector<glm::vec2>(4, glm::vec2(0.5f)));
         const wc::Frame f = render(scene, 64, 48);
         INFO("half-size " << half);
         if (half <= 1e12f) {
@@ -90,7 +90,8 @@ TEST_CASE("hard: quads 1e10 to 1e30 times the screen are covered exactly once or
 TEST_CASE("hard: instance scales of 1e-20 and 1e20 shade like scale 1", "[hard][normals]") {
     const auto frame_at_scale = [](float s) {
         const float inv = 1.0f / s;
-        wc::Scene scene = scene_with({{-2 * inv, -2 * inv, -inv}, {2 * inv, -2 * inv, -inv}, {0, 2 * inv, -inv}}, {0, 1, 2},
+        wc::Scene scene = scene_with({{-2 * inv, -2 * inv, -inv}, {2 * inv, -2 * inv, -inv}, {0, 2 * inv, -inv}},
+                                     {0, 1, 2},
                                      {glm::normalize(glm::vec3(0.3f, -0.2f, 1.0f)), glm::vec3(0, 0, 1),
                                       glm::normalize(glm::vec3(-0.2f, 0.1f, 1.0f))},
                                      {{0, 0}, {1, 0}, {0.5f, 1}});

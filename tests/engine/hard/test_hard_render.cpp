@@ -82,7 +82,9 @@ struct Builder {
     }
 
     // One triangle, indices 0 1 2.
-    int triangle(glm::vec3 a, glm::vec3 b, glm::vec3 c, int material = 0) { return add({a, b, c}, {0, 1, 2}, {}, {}, material); }
+    int triangle(glm::vec3 a, glm::vec3 b, glm::vec3 c, int material = 0) {
+        return add({a, b, c}, {0, 1, 2}, {}, {}, material);
+    }
 };
 
 uint64_t triangle_count(const wc::Scene& s) {
@@ -127,7 +129,8 @@ void require_sane(const wc::Frame& frame, const wc::Scene& scene, const std::str
     REQUIRE(c.covered_pixels >= c.shaded_pixels);
     REQUIRE(c.wet_pixels <= c.wet_material_pixels);
     REQUIRE(c.wet_material_pixels <= c.shaded_pixels);
-    REQUIRE(c.triangles_setup + c.triangles_culled + c.triangles_nonfinite + c.triangles_out_of_range >= c.triangles_in);
+    REQUIRE(c.triangles_setup + c.triangles_culled + c.triangles_nonfinite + c.triangles_out_of_range >=
+            c.triangles_in);
 }
 
 // Whether pixel p differs from the background (the flat ambient colour).
@@ -151,8 +154,8 @@ glm::vec3 at_pixel(double px, double py, int width, int height, float depth = 1.
 
 // A quad on z = -1 spanning `half` units each way from the view axis (two triangles).
 void quad(Builder& b, float half, int material = 0, float depth = 1.0f) {
-    b.add({{-half, -half, -depth}, {half, -half, -depth}, {half, half, -depth}, {-half, half, -depth}}, {0, 1, 2, 0, 2, 3}, {},
-          {}, material);
+    b.add({{-half, -half, -depth}, {half, -half, -depth}, {half, half, -depth}, {-half, half, -depth}},
+          {0, 1, 2, 0, 2, 3}, {}, {}, material);
 }
 
 }  // namespace
@@ -160,12 +163,11 @@ void quad(Builder& b, float half, int material = 0, float depth = 1.0f) {
 TEST_CASE("hard: degenerate and repeated-vertex triangles draw nothing and break nothing", "[hard][render][geometry]") {
     Builder b;
     const glm::vec3 p0(-0.2f, -0.1f, -1.0f), p1(0.2f, -0.1f, -1.0f), p2(0.0f, 0.2f, -1.0f);
-    b.add({p0, p1, p2, {0.4f, -0.1f, -1.0f}, {-0.1f, 0.05f, -1.0f}},
-          {0, 0, 1,  // repeated vertex
-           2, 2, 2,  // one point three times
-           0, 1, 3,  // collinear: zero area
-           0, 3, 1,  // collinear, other order
-           4, 4, 0});
+    b.add({p0, p1, p2, {0.4f, -0.1f, -1.0f}, {-0.1f, 0.05f, -1.0f}}, {0, 0, 1,  // repeated vertex
+                                                                      2, 2, 2,  // one point three times
+                                                                      0, 1, 3,  // collinear: zero area
+                                                                      0, 3, 1,  // collinear, other order
+                                                                      4, 4, 0});
     // Distinct but closer than the 1/256 px snapping: zero area after setup.
     const glm::vec3 q = at_pixel(20.5, 20.5, 64, 64);
     b.add({q, q + glm::vec3(1e-7f, 0, 0), q + glm::vec3(0, 1e-7f, 0)}, {0, 1, 2});
@@ -178,7 +180,8 @@ TEST_CASE("hard: degenerate and repeated-vertex triangles draw nothing and break
     CHECK(drawn_pixels(f, b.scene) == 0);
 }
 
-TEST_CASE("hard: slivers and sub-pixel triangles stay finite and cover at most their pixel centres", "[hard][render][geometry]") {
+TEST_CASE("hard: slivers and sub-pixel triangles stay finite and cover at most their pixel centres",
+          "[hard][render][geometry]") {
     const int w = 96, h = 80;
     Builder b;
     // Slivers from 1e-4 px to 0.6 px wide across the whole image, at every angle.
@@ -219,7 +222,8 @@ TEST_CASE("hard: slivers and sub-pixel triangles stay finite and cover at most t
     CHECK(g.counters.covered_pixels > 100);
 }
 
-TEST_CASE("hard: triangles thousands of times larger than the screen cover every pixel exactly once", "[hard][render][geometry][clip]") {
+TEST_CASE("hard: triangles thousands of times larger than the screen cover every pixel exactly once",
+          "[hard][render][geometry][clip]") {
     // Half-size 0.4 units at depth 1 is about the screen; 1e3 and 1e9 are 2500 and 2.5e9
     // screens, far past the guard band (larger ones: tests/engine/test_hard_pending.cpp).
     for (float half : {2.0f, 1e3f, 1e6f, 1e9f}) {
@@ -227,7 +231,8 @@ TEST_CASE("hard: triangles thousands of times larger than the screen cover every
             Builder b;
             quad(b, half);
             const wc::Frame f = render(b.scene, w, h);
-            const std::string what = "quad of half-size " + std::to_string(half) + " at " + std::to_string(w) + "x" + std::to_string(h);
+            const std::string what =
+                "quad of half-size " + std::to_string(half) + " at " + std::to_string(w) + "x" + std::to_string(h);
             require_sane(f, b.scene, what);
             INFO(what);
             CHECK(f.counters.triangles_nonfinite == 0);
@@ -245,7 +250,8 @@ TEST_CASE("hard: triangles thousands of times larger than the screen cover every
     CHECK(f.counters.shaded_pixels == 0);
 }
 
-TEST_CASE("hard: triangles crossing the near plane or behind the camera and vertices at w = 0", "[hard][render][clip]") {
+TEST_CASE("hard: triangles crossing the near plane or behind the camera and vertices at w = 0",
+          "[hard][render][clip]") {
     const int w = 80, h = 60;
     SECTION("one vertex behind the camera: clipped and drawn") {
         Builder b;
@@ -281,7 +287,7 @@ TEST_CASE("hard: triangles crossing the near plane or behind the camera and vert
     SECTION("vertices at w = 0 and around it") {
         for (float z : {0.0f, -0.0f, 1e-38f, -1e-38f, 1e-7f, -1e-7f, -0.05f, std::nextafter(-0.05f, 0.0f)}) {
             Builder b;
-            b.triangle({-0.3f, -0.2f, -1.0f}, {0.3f, -0.2f, -1.0f}, {0.2f, 0.3f, z});  // one vertex at w ~ 0
+            b.triangle({-0.3f, -0.2f, -1.0f}, {0.3f, -0.2f, -1.0f}, {0.2f, 0.3f, z});   // one vertex at w ~ 0
             b.triangle({-0.3f, 0.2f, z}, {0.3f, 0.2f, z}, {0.0f, -0.3f, -1.0f});        // two
             b.triangle({-0.3f, 0.2f, z}, {0.3f, 0.2f, z}, {0.0f, -0.3f, z});            // three
             b.triangle({0.0f, 0.0f, 0.0f}, {0.3f, -0.2f, -1.0f}, {0.3f, 0.2f, -1.0f});  // a vertex at the eye
@@ -307,7 +313,8 @@ TEST_CASE("hard: zero and non-unit normals shade finite and as their direction",
         Builder b;
         b.add({{-2, -2, -1}, {2, -2, -1}, {0, 2, -1}}, {0, 1, 2}, {n, n, n});
         const wc::Frame f = render(b.scene, w, h);
-        require_sane(f, b.scene, "normal (" + std::to_string(n.x) + ", " + std::to_string(n.y) + ", " + std::to_string(n.z) + ")");
+        require_sane(f, b.scene,
+                     "normal (" + std::to_string(n.x) + ", " + std::to_string(n.y) + ", " + std::to_string(n.z) + ")");
         return f;
     };
     const glm::vec3 dir = glm::normalize(glm::vec3(0.3f, -0.2f, 1.0f));
@@ -315,7 +322,8 @@ TEST_CASE("hard: zero and non-unit normals shade finite and as their direction",
     const auto same_as_unit = [&](const wc::Frame& f) {
         double worst = 0.0;
         for (size_t i = 0; i < f.rgb.size(); ++i)
-            worst = std::max(worst, std::fabs(double(f.rgb[i]) - unit.rgb[i]) / (1e-3 + std::fabs(double(unit.rgb[i]))));
+            worst =
+                std::max(worst, std::fabs(double(f.rgb[i]) - unit.rgb[i]) / (1e-3 + std::fabs(double(unit.rgb[i]))));
         return worst;
     };
     for (float scale : {1e-14f, 1e-3f, 0.5f, 5.0f, 1e6f, 1e18f}) {
@@ -340,8 +348,9 @@ TEST_CASE("hard: tiny and huge instance scales shade like scale 1", "[hard][rend
         Builder b;
         const float inv = 1.0f / s;
         b.add({{-2 * inv, -2 * inv, -inv}, {2 * inv, -2 * inv, -inv}, {0, 2 * inv, -inv}}, {0, 1, 2},
-              {glm::normalize(glm::vec3(0.3f, -0.2f, 1.0f)), glm::vec3(0, 0, 1), glm::normalize(glm::vec3(-0.2f, 0.1f, 1.0f))}, {{0, 0}, {1, 0}, {0.5f, 1}}, 0,
-              glm::scale(glm::mat4(1.0f), glm::vec3(s)));
+              {glm::normalize(glm::vec3(0.3f, -0.2f, 1.0f)), glm::vec3(0, 0, 1),
+               glm::normalize(glm::vec3(-0.2f, 0.1f, 1.0f))},
+              {{0, 0}, {1, 0}, {0.5f, 1}}, 0, glm::scale(glm::mat4(1.0f), glm::vec3(s)));
         const wc::Frame f = render(b.scene, w, h, 2.0);  // t = 2: M = 1 - D, independent of p's scale
         require_sane(f, b.scene, "instance scale " + std::to_string(s));
         return f;
@@ -365,8 +374,9 @@ TEST_CASE("hard: NaN and infinite positions drop only their triangles and are co
         const char* what;
         glm::vec3 bad;
     };
-    const Case cases[] = {{"NaN x", {kNaN, 0.1f, -1.0f}},   {"NaN z", {0.1f, 0.1f, kNaN}},      {"+inf", {kInf, 0.0f, -1.0f}},
-                          {"-inf z", {0.0f, 0.0f, -kInf}}, {"all NaN", {kNaN, kNaN, kNaN}}, {"overflows in clip space", {3e38f, 3e38f, -3e38f}}};
+    const Case cases[] = {{"NaN x", {kNaN, 0.1f, -1.0f}},  {"NaN z", {0.1f, 0.1f, kNaN}},
+                          {"+inf", {kInf, 0.0f, -1.0f}},   {"-inf z", {0.0f, 0.0f, -kInf}},
+                          {"all NaN", {kNaN, kNaN, kNaN}}, {"overflows in clip space", {3e38f, 3e38f, -3e38f}}};
     Builder reference;
     reference.add({a, b0, c}, {0, 1, 2});
     const wc::Frame good = render(reference.scene, w, h);
@@ -391,9 +401,14 @@ TEST_CASE("hard: NaN and infinite positions drop only their triangles and are co
     CHECK(f.counters.shaded_pixels > 0);
 }
 
-TEST_CASE("hard: a NaN or infinite normal or uv drops its triangle and counts it as non-finite", "[hard][render][nonfinite]") {
+TEST_CASE("hard: a NaN or infinite normal or uv drops its triangle and counts it as non-finite",
+          "[hard][render][nonfinite]") {
     // Two triangles side by side; one vertex of the second gets the bad attribute.
-    const std::vector<glm::vec3> pos = {{-0.3f, -0.2f, -1}, {0.0f, -0.2f, -1}, {-0.15f, 0.2f, -1}, {0.3f, -0.2f, -1}, {0.15f, 0.2f, -1}};
+    const std::vector<glm::vec3> pos = {{-0.3f, -0.2f, -1},
+                                        {0.0f, -0.2f, -1},
+                                        {-0.15f, 0.2f, -1},
+                                        {0.3f, -0.2f, -1},
+                                        {0.15f, 0.2f, -1}};
     const std::vector<uint32_t> idx = {0, 1, 2, 1, 3, 4};
     const std::vector<glm::vec3> normals(5, glm::vec3(0, 0, 1));
     const std::vector<glm::vec2> uvs = {{0, 0}, {1, 0}, {0.5f, 1}, {0, 0}, {1, 1}};
@@ -424,7 +439,8 @@ TEST_CASE("hard: a NaN or infinite normal or uv drops its triangle and counts it
 
 TEST_CASE("hard: NaN and huge uvs and a NaN camera or light keep the frame finite", "[hard][render][nonfinite]") {
     const int w = 40, h = 30;
-    for (glm::vec2 uv : {glm::vec2(kNaN, 0.0f), glm::vec2(0.0f, kInf), glm::vec2(1e30f, -1e30f), glm::vec2(4e4f, 4e4f)}) {
+    for (glm::vec2 uv :
+         {glm::vec2(kNaN, 0.0f), glm::vec2(0.0f, kInf), glm::vec2(1e30f, -1e30f), glm::vec2(4e4f, 4e4f)}) {
         Builder b;
         b.add({{-2, -2, -1}, {2, -2, -1}, {0, 2, -1}}, {0, 1, 2}, {}, {uv, {0.5f, 0.5f}, {0.25f, 0.75f}});
         require_sane(render(b.scene, w, h), b.scene, "uv (" + std::to_string(uv.x) + ", " + std::to_string(uv.y) + ")");
@@ -444,9 +460,12 @@ TEST_CASE("hard: cameras at the ends of what a glTF file may declare", "[hard][r
         const char* what;
         float yfov, znear, zfar;
     };
-    const Case cases[] = {{"yfov 1e-6", 1e-6f, 0.05f, 0.0f},           {"yfov just below pi", 3.1415f, 0.05f, 0.0f},
-                          {"near 1e-30", 0.75f, 1e-30f, 0.0f},          {"near 1e-30 far 1e30", 0.75f, 1e-30f, 1e30f},
-                          {"far just past near", 0.75f, 0.5f, 0.5000001f}, {"near 0.9 far 1.1", 0.75f, 0.9f, 1.1f},
+    const Case cases[] = {{"yfov 1e-6", 1e-6f, 0.05f, 0.0f},
+                          {"yfov just below pi", 3.1415f, 0.05f, 0.0f},
+                          {"near 1e-30", 0.75f, 1e-30f, 0.0f},
+                          {"near 1e-30 far 1e30", 0.75f, 1e-30f, 1e30f},
+                          {"far just past near", 0.75f, 0.5f, 0.5000001f},
+                          {"near 0.9 far 1.1", 0.75f, 0.9f, 1.1f},
                           {"near 1e10", 0.75f, 1e10f, 0.0f}};
     for (const Case& k : cases) {
         Builder b;
@@ -460,7 +479,8 @@ TEST_CASE("hard: cameras at the ends of what a glTF file may declare", "[hard][r
 }
 
 TEST_CASE("hard: output sizes 1x1 odd and off the tile grid are covered exactly", "[hard][render][sizes]") {
-    const std::pair<int, int> sizes[] = {{1, 1}, {1, 7}, {7, 1}, {3, 5}, {2, 2}, {63, 65}, {64, 64}, {65, 65}, {127, 129}, {200, 1}, {1, 200}};
+    const std::pair<int, int> sizes[] = {{1, 1},   {1, 7},   {7, 1},     {3, 5},   {2, 2},  {63, 65},
+                                         {64, 64}, {65, 65}, {127, 129}, {200, 1}, {1, 200}};
     for (auto [w, h] : sizes) {
         Builder b;
         quad(b, 1e3f);
@@ -472,7 +492,8 @@ TEST_CASE("hard: output sizes 1x1 odd and off the tile grid are covered exactly"
         CHECK(f.height == h);
         CHECK(f.counters.shaded_pixels == uint64_t(w) * h);
         CHECK(f.counters.covered_pixels == uint64_t(w) * h);
-        CHECK(f.counters.tiles_touched == uint64_t((w + wc::kTileSize - 1) / wc::kTileSize) * ((h + wc::kTileSize - 1) / wc::kTileSize));
+        CHECK(f.counters.tiles_touched ==
+              uint64_t((w + wc::kTileSize - 1) / wc::kTileSize) * ((h + wc::kTileSize - 1) / wc::kTileSize));
         // The same frame from 1 thread.
         CHECK(render(b.scene, w, h, 0.3, 1).rgb == f.rgb);
     }
@@ -495,7 +516,8 @@ TEST_CASE("hard: the largest image 8192x8192 and one row or column of it", "[har
     Builder b;
     const double corners[4][2] = {{0.5, 0.5}, {n - 0.5, 0.5}, {0.5, n - 0.5}, {n - 0.5, n - 0.5}};
     for (const auto& c : corners)
-        b.triangle(at_pixel(c[0] - 1.5, c[1] + 1.5, n, n), at_pixel(c[0] + 1.5, c[1] + 1.5, n, n), at_pixel(c[0], c[1] - 1.5, n, n));
+        b.triangle(at_pixel(c[0] - 1.5, c[1] + 1.5, n, n), at_pixel(c[0] + 1.5, c[1] + 1.5, n, n),
+                   at_pixel(c[0], c[1] - 1.5, n, n));
     const wc::Frame f = render(b.scene, n, n);
     REQUIRE(f.width == n);
     REQUIRE(f.height == n);
@@ -559,7 +581,8 @@ TEST_CASE("hard: sizes over the limit zero or negative and bad settings are clea
     require_sane(frame, b.scene, "after errors");
 }
 
-TEST_CASE("hard: times from 0 to 1e9 render the built-in scene finite with the wet share expected", "[hard][render][time]") {
+TEST_CASE("hard: times from 0 to 1e9 render the built-in scene finite with the wet share expected",
+          "[hard][render][time]") {
     const wc::Scene scene = wc::make_default_scene();
     wc::Renderer renderer(scene);
     const auto frame_at = [&](double t) {
@@ -571,7 +594,9 @@ TEST_CASE("hard: times from 0 to 1e9 render the built-in scene finite with the w
         return f;
     };
     const wc::Frame f0 = frame_at(0.0), f_tiny = frame_at(1e-7);
-    const auto share = [](const wc::Frame& f) { return double(f.counters.wet_pixels) / double(f.counters.wet_material_pixels); };
+    const auto share = [](const wc::Frame& f) {
+        return double(f.counters.wet_pixels) / double(f.counters.wet_material_pixels);
+    };
     REQUIRE(f0.counters.wet_material_pixels > 1000);
     CHECK(share(f0) < 0.15);
     // 1e-7 later almost nothing changes.
@@ -595,11 +620,20 @@ TEST_CASE("hard: every wet parameter at its edges renders finite and bounded", "
         const char* low;
         const char* high;
     };
-    const Setting settings[] = {{"mask_frequency", "1e-6", "10000"}, {"mask_octaves", "1", "8"},    {"mask_gain", "0", "1"},
-                                {"anim_frequency", "1e-6", "10000"}, {"drift", "0,0,0", "10000,-10000,10000"},
-                                {"f", "0", "64"},                   {"dark_color", "0,0,0", "1,1,1"}, {"beta", "0", "1"},
-                                {"roughness_dry", "0", "1"},        {"roughness_wet", "0", "1"},     {"specular_dry", "0", "1"},
-                                {"specular_wet", "0", "1"},         {"k_d", "0", "10"},              {"k_s", "0", "10"}};
+    const Setting settings[] = {{"mask_frequency", "1e-6", "10000"},
+                                {"mask_octaves", "1", "8"},
+                                {"mask_gain", "0", "1"},
+                                {"anim_frequency", "1e-6", "10000"},
+                                {"drift", "0,0,0", "10000,-10000,10000"},
+                                {"f", "0", "64"},
+                                {"dark_color", "0,0,0", "1,1,1"},
+                                {"beta", "0", "1"},
+                                {"roughness_dry", "0", "1"},
+                                {"roughness_wet", "0", "1"},
+                                {"specular_dry", "0", "1"},
+                                {"specular_wet", "0", "1"},
+                                {"k_d", "0", "10"},
+                                {"k_s", "0", "10"}};
     Builder b;
     // A bumpy sheet: normals in every direction, grazing ones included.
     std::vector<glm::vec3> pos, nrm;
@@ -609,7 +643,8 @@ TEST_CASE("hard: every wet parameter at its edges renders finite and bounded", "
         for (int i = 0; i <= g; ++i) {
             const float x = -0.5f + float(i) / g, y = -0.4f + 0.8f * float(j) / g;
             pos.emplace_back(x, y, -1.0f + 0.2f * std::sin(9.0f * x) * std::cos(7.0f * y));
-            nrm.push_back(glm::normalize(glm::vec3(std::cos(11.0f * x), std::sin(13.0f * y), 0.3f * std::sin(5.0f * x * y))));
+            nrm.push_back(
+                glm::normalize(glm::vec3(std::cos(11.0f * x), std::sin(13.0f * y), 0.3f * std::sin(5.0f * x * y))));
         }
     for (int j = 0; j < g; ++j)
         for (int i = 0; i < g; ++i) {
@@ -627,7 +662,8 @@ TEST_CASE("hard: every wet parameter at its edges renders finite and bounded", "
                 for (const Setting& all : settings) set.push_back(std::string(all.name) + "=" + all.high);
             }
             wc::apply_wet_overrides(scene, set);
-            for (double t : {0.0, 0.3, 1.0, 1e6}) require_sane(render(scene, 40, 30, t), scene, set.back() + " at t = " + std::to_string(t));
+            for (double t : {0.0, 0.3, 1.0, 1e6})
+                require_sane(render(scene, 40, 30, t), scene, set.back() + " at t = " + std::to_string(t));
             if (end == 2) break;
         }
 }

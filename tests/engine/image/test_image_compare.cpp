@@ -53,7 +53,7 @@ TEST_CASE("a constant offset of 5 levels gives rms 5/255 and PSNR 20 log10(51)",
     for (auto& v : b.srgb8) v = (unsigned char)(v + 5);
     const wc::ImageMetrics m = wc::compare_images(a, b);
     CHECK(m.rms == Approx(5.0 / 255.0).epsilon(1e-6));
-    CHECK(m.max == Approx(5.0 / 255.0).epsilon(1e-5));  // OIIO keeps it in float
+    CHECK(m.max == Approx(5.0 / 255.0).epsilon(1e-5));               // OIIO keeps it in float
     CHECK(m.psnr == Approx(20.0 * std::log10(51.0)).epsilon(1e-9));  // 34.151 dB
     CHECK(m.psnr == Approx(20.0 * std::log10(1.0 / m.rms)).epsilon(1e-6));
     // An offset keeps the structure: SSIM just under 1 (the luminance term only).
@@ -66,8 +66,8 @@ TEST_CASE("SSIM of two constant images is the luminance term (2ab + C1) / (a^2 +
     const double a = 100, b = 140, c1 = (0.01 * 255) * (0.01 * 255);
     for (int size : {32, 6}) {  // the Gaussian 'valid' map, and one whole-image window
         INFO(size << " px");
-        const double ssim = wc::ssim_srgb8(size, size, constant_image(size, size, 100).srgb8,
-                                           constant_image(size, size, 140).srgb8);
+        const double ssim =
+            wc::ssim_srgb8(size, size, constant_image(size, size, 100).srgb8, constant_image(size, size, 140).srgb8);
         CHECK(ssim == Approx((2 * a * b + c1) / (a * a + b * b + c1)).epsilon(1e-9));
     }
 }
@@ -93,8 +93,8 @@ TEST_CASE("SSIM is symmetric and below 1 for noise and falls as noise grows", "[
 TEST_CASE("images of different sizes are refused naming the second", "[compare]") {
     wc::CompareImage a = random_image(16, 16, 4), b = random_image(16, 15, 5);
     b.name = "other.png";
-    REQUIRE_THROWS_WITH(wc::compare_images(a, b), Catch::Contains("other.png") && Catch::Contains("16x15") &&
-                                                       Catch::Contains("16x16"));
+    REQUIRE_THROWS_WITH(wc::compare_images(a, b),
+                        Catch::Contains("other.png") && Catch::Contains("16x15") && Catch::Contains("16x16"));
 }
 
 TEST_CASE("frames and their PNG and EXR files compare alike; linear metrics for linear inputs", "[compare]") {
@@ -114,7 +114,8 @@ TEST_CASE("frames and their PNG and EXR files compare alike; linear metrics for 
     wc::write_linear_image(fe, f);
     wc::write_srgb_image(gp, g);
     wc::write_linear_image(ge, g);
-    const wc::ImageMetrics frames = wc::compare_images(wc::compare_image_from_frame(f), wc::compare_image_from_frame(g));
+    const wc::ImageMetrics frames =
+        wc::compare_images(wc::compare_image_from_frame(f), wc::compare_image_from_frame(g));
     const wc::ImageMetrics pngs = wc::compare_images(wc::load_compare_image(fp), wc::load_compare_image(gp));
     const wc::ImageMetrics exrs = wc::compare_images(wc::load_compare_image(fe), wc::load_compare_image(ge));
     CHECK(pngs.psnr == frames.psnr);

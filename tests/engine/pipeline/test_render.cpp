@@ -121,8 +121,8 @@ TEST_CASE("a camera inside the scene clips at the near plane without NaN", "[ren
     wc::Scene scene = wc::load_gltf(wc::test::shared_path("bench/drape.gltf"));
     // Camera just above the cloth looking across it: triangles cross the near plane and reach
     // far outside the guard band.
-    scene.camera.world = glm::inverse(glm::lookAt(glm::vec3(0.0f, 0.1f, 0.9f), glm::vec3(0.0f, 0.3f, -1.0f),
-                                                  glm::vec3(0.0f, 1.0f, 0.0f)));
+    scene.camera.world = glm::inverse(
+        glm::lookAt(glm::vec3(0.0f, 0.1f, 0.9f), glm::vec3(0.0f, 0.3f, -1.0f), glm::vec3(0.0f, 1.0f, 0.0f)));
     wc::Frame frame = render(scene, 256, 144, 0.3);
     REQUIRE(frame.counters.triangles_clipped > 0);
     REQUIRE(frame.counters.shaded_pixels > 256 * 144 / 2);

@@ -168,7 +168,8 @@ TEST_CASE("probe: an empty scene under the procedural sky captures the sky per t
     REQUIRE(glm::length(a - b) < 1e-3f);
 }
 
-TEST_CASE("probe: inside a closed ambient-lit white box every texel and the irradiance are the ambient radiance", "[probe]") {
+TEST_CASE("probe: inside a closed ambient-lit white box every texel and the irradiance are the ambient radiance",
+          "[probe]") {
     wc::Scene scene;
     scene.ambient_radiance = glm::vec3(0.25f, 0.5f, 1.0f);
     const int white = add_material(scene, glm::vec3(1.0f), false, "white");
@@ -586,7 +587,8 @@ TEST_CASE("probe: a missing or broken environment image is refused naming the fi
     const std::string junk = (fs::path(dir) / "junk.hdr").string();
     std::ofstream(junk) << "not an image";
     require_one_line(error_of([&] { wc::Environment::load_equirect(junk); }), {junk});
-    const wc::Environment env = wc::Environment::load_equirect(wc::test::shared_path("assets/hdri/studio_small_05_1k.hdr"));
+    const wc::Environment env =
+        wc::Environment::load_equirect(wc::test::shared_path("assets/hdri/studio_small_05_1k.hdr"));
     const glm::vec3 up = env.radiance({0, 1, 0});
     REQUIRE(std::isfinite(up.x));
     REQUIRE(up.x >= 0.0f);
@@ -618,7 +620,8 @@ TEST_CASE("probe: a mirror-smooth wet floor reflects the ceiling panel where geo
     scene.ambient_radiance = glm::vec3(1.0f);
     scene.camera.present = true;
     scene.camera.yfov = 1.2f;
-    scene.camera.world = glm::inverse(glm::lookAt(glm::vec3(0, 1.6f, 0.9f), glm::vec3(0, 0, -0.2f), glm::vec3(0, 1, 0)));
+    scene.camera.world =
+        glm::inverse(glm::lookAt(glm::vec3(0, 1.6f, 0.9f), glm::vec3(0, 0, -0.2f), glm::vec3(0, 1, 0)));
 
     wc::ProbeSpec spec;
     spec.name = "room";

@@ -28,7 +28,9 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string devices_dir() { return (fs::path(WETCLOTH_TEST_DATA_DIR) / ".." / ".." / "devices").lexically_normal().string(); }
+std::string devices_dir() {
+    return (fs::path(WETCLOTH_TEST_DATA_DIR) / ".." / ".." / "devices").lexically_normal().string();
+}
 
 std::string device_path(const std::string& name) { return (fs::path(devices_dir()) / name).string(); }
 
@@ -332,8 +334,7 @@ TEST_CASE("profile: the CPU is named from x86 and aarch64 /proc/cpuinfo and unkn
           "Arm Cortex-A55 + Arm Cortex-A76");
     // Parts and implementers the tables do not name keep their numbers.
     CHECK(wc::cpu_name_from_cpuinfo("CPU implementer\t: 0x61\nCPU part\t: 0x22\n") == "Apple part 0x022");
-    CHECK(wc::cpu_name_from_cpuinfo("CPU implementer\t: 0x99\nCPU part\t: 0x001\n") ==
-          "implementer 0x99 part 0x001");
+    CHECK(wc::cpu_name_from_cpuinfo("CPU implementer\t: 0x99\nCPU part\t: 0x001\n") == "implementer 0x99 part 0x001");
     CHECK(wc::cpu_name_from_cpuinfo("processor\t: 0\ncpu\t\t: POWER9 (raw), altivec supported\n") ==
           "POWER9 (raw), altivec supported");
     CHECK(wc::cpu_name_from_cpuinfo("") == "unknown");

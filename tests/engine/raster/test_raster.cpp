@@ -106,8 +106,8 @@ TEST_CASE("rotated grid of quads has no double hits and no holes", "[raster][con
     for (double scale : {3.7, 11.3, 40.0}) {  // 40 px quads: the 4x4 grid is larger than the viewport
         for (double degrees : {0.0, 7.0, 30.0, 45.0, 63.0}) {
             double a = degrees * kPi / 180.0;
-            double ux = std::cos(a) * scale, uy = std::sin(a) * scale;  // grid axis u
-            double vx = -std::sin(a) * scale, vy = std::cos(a) * scale; // grid axis v
+            double ux = std::cos(a) * scale, uy = std::sin(a) * scale;   // grid axis u
+            double vx = -std::sin(a) * scale, vy = std::cos(a) * scale;  // grid axis v
             double ox = width / 2.0 - 2 * (ux + vx), oy = height / 2.0 - 2 * (uy + vy);
             auto corner = [&](int i, int j) {
                 return screen_vertex(ox + i * ux + j * vx, oy + i * uy + j * vy, width, height);
@@ -198,8 +198,8 @@ TEST_CASE("clipping keeps triangles crossing the near plane and huge ones", "[ra
         float bary_sum = poly[i].source_bary.x + poly[i].source_bary.y + poly[i].source_bary.z;
         REQUIRE(bary_sum == Approx(1.0f).margin(1e-5));
         // The clipped vertex is the source triangle at its barycentrics.
-        glm::vec4 back = poly[i].source_bary.x * clip[0] + poly[i].source_bary.y * clip[1] +
-                         poly[i].source_bary.z * clip[2];
+        glm::vec4 back =
+            poly[i].source_bary.x * clip[0] + poly[i].source_bary.y * clip[1] + poly[i].source_bary.z * clip[2];
         REQUIRE(back.x == Approx(c.x).epsilon(1e-3).margin(1e-2));
         REQUIRE(back.w == Approx(c.w).margin(1e-4));
     }
@@ -262,8 +262,20 @@ TEST_CASE("perspective-correct barycentrics recover the source attributes", "[ra
 
 TEST_CASE("round_half_away is std::llround on the fixed-point range, halves and their neighbours included",
           "[raster]") {
-    std::vector<double> xs = {0.0, -0.0, 0.5, -0.5, 1.5, -1.5, 2.5, -2.5, 0.49999999999999994, -0.49999999999999994,
-                              4503599627370495.5, -4503599627370495.5, 16777216.5, -16777215.5};
+    std::vector<double> xs = {0.0,
+                              -0.0,
+                              0.5,
+                              -0.5,
+                              1.5,
+                              -1.5,
+                              2.5,
+                              -2.5,
+                              0.49999999999999994,
+                              -0.49999999999999994,
+                              4503599627370495.5,
+                              -4503599627370495.5,
+                              16777216.5,
+                              -16777215.5};
     std::mt19937_64 rng(5);
     for (int i = 0; i < 200000; ++i) {
         // Values as project_vertex forms them: pixel coordinates x 256 within +-2^24, and exact

@@ -132,11 +132,13 @@ bool same_bits(const float* a, const float* b, size_t n) { return std::memcmp(a,
 
 }  // namespace
 
-TEST_CASE("SIMD visibility and gather equal the scalar references bit for bit on every target",
-          "[kernels][simd]") {
+TEST_CASE("SIMD visibility and gather equal the scalar references bit for bit on every target", "[kernels][simd]") {
     RandomTriangles tris = make_triangles(400, 99);
     // Whole tiles, and tiles cut by the image's right and bottom edges (odd sizes).
-    const wc::TileRegion regions[] = {{0, 0, 64, 64}, {64, 64, 64, 64}, {128, 64, 64, 64}, {192, 128, 8, 22},
+    const wc::TileRegion regions[] = {{0, 0, 64, 64},
+                                      {64, 64, 64, 64},
+                                      {128, 64, 64, 64},
+                                      {192, 128, 8, 22},
                                       {128, 128, 61, 22}};
     for (const wc::TileRegion& region : regions) {
         TileResult ref = run_tile(tris, region, false);
@@ -218,8 +220,7 @@ TEST_CASE("SIMD and reference pipelines give identical frames", "[kernels][rende
     REQUIRE(worst <= 1);
 }
 
-TEST_CASE("SIMD tile resolve writes the tile's rows exactly as the reference, and nothing else",
-          "[kernels]") {
+TEST_CASE("SIMD tile resolve writes the tile's rows exactly as the reference, and nothing else", "[kernels]") {
     std::mt19937 rng(11);
     std::uniform_real_distribution<float> unit(-2.0f, 2.0f);
     std::vector<uint32_t> ids(wc::kTilePixels);
@@ -232,9 +233,9 @@ TEST_CASE("SIMD tile resolve writes the tile's rows exactly as the reference, an
     const int frame_width = 203, frame_height = 140;
     // A full tile, and edge tiles whose width is not a multiple of any vector length (27: the
     // 16-pixel, 8-pixel and scalar parts of a row).
-    for (wc::TileRegion tile : {wc::TileRegion{64, 64, 64, 64}, wc::TileRegion{192, 128, 11, 12},
-                                wc::TileRegion{64, 0, 27, 5},
-                                wc::TileRegion{128, 0, 64, 37}, wc::TileRegion{0, 64, 3, 1}}) {
+    for (wc::TileRegion tile :
+         {wc::TileRegion{64, 64, 64, 64}, wc::TileRegion{192, 128, 11, 12}, wc::TileRegion{64, 0, 27, 5},
+          wc::TileRegion{128, 0, 64, 37}, wc::TileRegion{0, 64, 3, 1}}) {
         INFO("tile at " << tile.x0 << "," << tile.y0 << " size " << tile.width << "x" << tile.height);
         std::vector<float> expected(size_t(frame_width) * frame_height * 3, -7.0f);
         wc::resolve_tile_reference(tile, ids.data(), r.data(), g.data(), b.data(), background, expected.data(),

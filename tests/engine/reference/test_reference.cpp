@@ -32,9 +32,8 @@ wc::Frame raster(const wc::Scene& scene, int width, int height, double t,
     return frame;
 }
 
-wc::Frame reference(const wc::Scene& scene, int width, int height, double t, int n, bool jitter = true,
-                    int threads = 2, wc::ShadingMode mode = wc::ShadingMode::Analytic,
-                    wc::ReferenceStats* stats = nullptr) {
+wc::Frame reference(const wc::Scene& scene, int width, int height, double t, int n, bool jitter = true, int threads = 2,
+                    wc::ShadingMode mode = wc::ShadingMode::Analytic, wc::ReferenceStats* stats = nullptr) {
     wc::ReferenceSettings s;
     s.width = width;
     s.height = height;
@@ -170,8 +169,8 @@ TEST_CASE("reference of a wet flat quad gives the spec's double M at each pixel 
             if (std::fabs(px) >= 0.999 || std::fabs(py) >= 0.999) continue;  // off or on the quad's edge
             const double u = (px + 1) / 2, v = (1 - py) / 2;
             const double D = wc::mask_D_double(params, u, v);
-            const double wp = (t + wc::moving_term_double(params, t, px, py, 0.0)) -
-                              wc::static_term_double(params, px, py, 0.0);
+            const double wp =
+                (t + wc::moving_term_double(params, t, px, py, 0.0)) - wc::static_term_double(params, px, py, 0.0);
             const double M = wc::mask_M_double(D, wp);
             const float* p = &mask.rgb[(size_t(y) * w + x) * 3];
             if (std::fabs(D - wp) < 1e-9) {
@@ -190,8 +189,7 @@ TEST_CASE("reference of a wet flat quad gives the spec's double M at each pixel 
     REQUIRE(wet < checked);
 }
 
-TEST_CASE("reference culls back faces of single-sided materials and shades double-sided ones with -n",
-          "[reference]") {
+TEST_CASE("reference culls back faces of single-sided materials and shades double-sided ones with -n", "[reference]") {
     for (bool double_sided : {false, true}) {
         INFO((double_sided ? "double-sided" : "single-sided"));
         const wc::Scene scene = flat_quad(false, false, double_sided);
@@ -214,8 +212,8 @@ TEST_CASE("rasterizer against the supersampled reference on the built-in scene: 
     for (double t : {0.0, 0.3, 0.6}) {
         const wc::Frame r = raster(scene, 160, 90, t);
         const wc::Frame ref = reference(scene, 160, 90, t, 4);
-        const wc::ImageMetrics m =
-            wc::compare_images(wc::compare_image_from_frame(ref, "reference"), wc::compare_image_from_frame(r, "raster"));
+        const wc::ImageMetrics m = wc::compare_images(wc::compare_image_from_frame(ref, "reference"),
+                                                      wc::compare_image_from_frame(r, "raster"));
         WARN("t = " << t << ": raster vs reference " << wc::format_metrics(m));
         REQUIRE(m.psnr > 33.0);
         REQUIRE(m.ssim > 0.96);
@@ -240,7 +238,8 @@ TEST_CASE("reference refuses probe mode and bad settings", "[reference]") {
 }
 
 TEST_CASE("world geometry: instances in world space, posed meshes as posed, unusable vertices' triangles left out, "
-          "geometry id = instance index", "[reference][raytrace]") {
+          "geometry id = instance index",
+          "[reference][raytrace]") {
     wc::Scene scene = flat_quad(false);
     // Vertex 3 (only in triangle 1) gets a NaN normal: the shading rule drops triangle 1, the
     // position rule keeps it.

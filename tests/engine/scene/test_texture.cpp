@@ -44,11 +44,13 @@ glm::vec4 reference_bilinear(const Texture& t, int level, float u, float v) {
     const float fx = x - x0, fy = y - y0;
     auto w = [](int i, int n) { return ((i % n) + n) % n; };
     auto tex = [&](int xi, int yi) { return at(t, level, w(xi, l.width), w(yi, l.height)); };
-    return (tex(x0, y0) * (1 - fx) + tex(x0 + 1, y0) * fx) * (1 - fy) + (tex(x0, y0 + 1) * (1 - fx) + tex(x0 + 1, y0 + 1) * fx) * fy;
+    return (tex(x0, y0) * (1 - fx) + tex(x0 + 1, y0) * fx) * (1 - fy) +
+           (tex(x0, y0 + 1) * (1 - fx) + tex(x0 + 1, y0 + 1) * fx) * fy;
 }
 
 void require_close(const glm::vec4& a, const glm::vec4& b, float eps = 1e-5f) {
-    INFO("a = " << a.r << " " << a.g << " " << a.b << " " << a.a << ", b = " << b.r << " " << b.g << " " << b.b << " " << b.a);
+    INFO("a = " << a.r << " " << a.g << " " << a.b << " " << a.a << ", b = " << b.r << " " << b.g << " " << b.b << " "
+                << b.a);
     REQUIRE(std::fabs(a.r - b.r) <= eps);
     REQUIRE(std::fabs(a.g - b.g) <= eps);
     REQUIRE(std::fabs(a.b - b.b) <= eps);
@@ -111,10 +113,12 @@ TEST_CASE("an even mip level is the plain 2x2 average", "[texture]") {
 TEST_CASE("trilinear sampling at LOD 0 equals bilinear on level 0", "[texture]") {
     const Texture t = index_texture(8, 4);
     const TextureRef ref;
-    for (glm::vec2 uv : {glm::vec2(0.3f, 0.6f), glm::vec2(0.01f, 0.99f), glm::vec2(0.5f, 0.5f), glm::vec2(0.8125f, 0.375f)}) {
+    for (glm::vec2 uv :
+         {glm::vec2(0.3f, 0.6f), glm::vec2(0.01f, 0.99f), glm::vec2(0.5f, 0.5f), glm::vec2(0.8125f, 0.375f)}) {
         // Zero derivatives and derivatives below one texel both select level 0.
         require_close(wc::sample_texture(t, ref, uv, kZero, kZero), reference_bilinear(t, 0, uv.x, uv.y));
-        require_close(wc::sample_texture(t, ref, uv, {0.5f / 8, 0}, {0, 0.5f / 4}), reference_bilinear(t, 0, uv.x, uv.y));
+        require_close(wc::sample_texture(t, ref, uv, {0.5f / 8, 0}, {0, 0.5f / 4}),
+                      reference_bilinear(t, 0, uv.x, uv.y));
     }
     // A texel centre returns the texel exactly.
     require_close(wc::sample_texture(t, ref, {2.5f / 8, 1.5f / 4}, kZero, kZero), {2, 1, 0, 1});
@@ -180,13 +184,16 @@ TEST_CASE("the texture transform applies to uv and to the footprint", "[texture]
     scaled.transform = glm::mat3(2, 0, 0, 0, 2, 0, 0, 0, 1);  // KHR_texture_transform scale [2, 2]
     const TextureRef plain;
     const glm::vec2 uv(0.15f, 0.2f);
-    require_close(wc::sample_texture(t, scaled, uv, kZero, kZero), wc::sample_texture(t, plain, 2.0f * uv, kZero, kZero));
+    require_close(wc::sample_texture(t, scaled, uv, kZero, kZero),
+                  wc::sample_texture(t, plain, 2.0f * uv, kZero, kZero));
     // The footprint doubles with the scale: one texel becomes two, LOD 1.
-    require_close(wc::sample_texture(t, scaled, uv, {1.0f / 8, 0}, kZero), reference_bilinear(t, 1, 2 * uv.x, 2 * uv.y));
+    require_close(wc::sample_texture(t, scaled, uv, {1.0f / 8, 0}, kZero),
+                  reference_bilinear(t, 1, 2 * uv.x, 2 * uv.y));
     // Offset (translation column).
     TextureRef shifted;
     shifted.transform = glm::mat3(1, 0, 0, 0, 1, 0, 0.25f, 0, 1);
-    require_close(wc::sample_texture(t, shifted, uv, kZero, kZero), wc::sample_texture(t, plain, uv + glm::vec2(0.25f, 0), kZero, kZero));
+    require_close(wc::sample_texture(t, shifted, uv, kZero, kZero),
+                  wc::sample_texture(t, plain, uv + glm::vec2(0.25f, 0), kZero, kZero));
 }
 
 TEST_CASE("NaN and infinite uv or derivatives do not crash", "[texture]") {
