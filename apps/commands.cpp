@@ -359,6 +359,7 @@ int run_bench(const BenchOptions& o) {
         // Per-stage medians over the timed frames.
         auto med = [&](double FrameTimings::*field) {
             std::vector<double> v;
+            v.reserve(stages.size());
             for (const FrameTimings& t : stages) v.push_back(t.*field);
             std::sort(v.begin(), v.end());
             return v[v.size() / 2];

@@ -36,9 +36,8 @@ int run_reporting_errors(const std::function<int()>& run) {
     return 1;
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
+// Builds the command line from the command table, parses it and runs the chosen command.
+int parse_and_run(int argc, char** argv) {
     CLI::App app{"wetcloth: a CPU tile rasterizer for rain-wet cloth (Kwon, Kim, Lee).\n"
                  "Run 'wetcloth COMMAND --help' for a command's options."};
     app.require_subcommand(1);
@@ -65,4 +64,18 @@ int main(int argc, char** argv) {
     for (size_t i = 0; i < commands.size(); ++i)
         if (*subcommands[i]) return run_reporting_errors(commands[i].run);
     return 2;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    // Building the command line can fail too (out of memory): the same one line, exit code 1.
+    try {
+        return parse_and_run(argc, argv);
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "wetcloth: %s\n", e.what());
+    } catch (...) {
+        std::fputs("wetcloth: unexpected error\n", stderr);
+    }
+    return 1;
 }

@@ -157,7 +157,8 @@ double ssim_srgb8(int width, int height, const std::vector<unsigned char>& a, co
     // Gaussian weights, sigma 1.5, normalized to sum 1 (separable: w(i, j) = g(i) g(j)).
     double g[kWindow], total = 0.0;
     for (int i = 0; i < kWindow; ++i) {
-        const double d = i - kWindow / 2;
+        const int offset = i - kWindow / 2;  // from the window's centre
+        const double d = offset;
         g[i] = std::exp(-d * d / (2.0 * 1.5 * 1.5));
         total += g[i];
     }

@@ -19,7 +19,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-void write_pixels(const std::string& path, const std::string& file, int width, int height, OIIO::TypeDesc type,
+void write_pixels(const std::string& path, const std::string& file, int width, int height, const OIIO::TypeDesc& type,
                   const void* pixels) {
     auto out = OIIO::ImageOutput::create(path);
     if (!out) fail(path + ": cannot write images of this type (" + OIIO::geterror() + ")");
