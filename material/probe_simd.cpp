@@ -268,17 +268,11 @@ struct Streams {
 // the accumulators plus this pass's light (out).
 HWY_INLINE void ProbeVector(DF df, const Job& job, const Streams& s, size_t k, VF& out_x, VF& out_y, VF& out_z) {
     const auto load = [&](int i) { return hn::LoadU(df, s.in[i] + k); };
-    VF ux = load(3), uy = load(4), uz = load(5);
-    VF wx = load(6), wy = load(7), wz = load(8);
-    const MF has_n = Normalize(df, ux, uy, uz);  // (ux, uy, uz): the unit normal where has_n
-    const MF has_v = Normalize(df, wx, wy, wz);  // (wx, wy, wz): the unit view where has_v
-    // Both unusable: n = v = +z; one unusable: it takes the other.
-    const VF zero = hn::Zero(df), one = hn::Set(df, 1.0f);
+    const VF ux = load(3), uy = load(4), uz = load(5);
+    const VF wx = load(6), wy = load(7), wz = load(8);
     VF nx, ny, nz, vx, vy, vz;
-    Select3(has_v, wx, wy, wz, zero, zero, one, nx, ny, nz);
-    Select3(has_n, ux, uy, uz, nx, ny, nz, nx, ny, nz);
-    Select3(has_n, ux, uy, uz, zero, zero, one, vx, vy, vz);
-    Select3(has_v, wx, wy, wz, vx, vy, vz, vx, vy, vz);
+    UnitNormalAndView(df, ux, uy, uz, wx, wy, wz, nx, ny, nz, vx, vy, vz);
+    const VF zero = hn::Zero(df), one = hn::Set(df, 1.0f);
     const VF n_dot_v_raw = Dot3(nx, ny, nz, vx, vy, vz);
     const VF min_nv = hn::Set(df, kMinNdotV);
     const VF n_dot_v = hn::IfThenElse(hn::Gt(n_dot_v_raw, min_nv), n_dot_v_raw, min_nv);

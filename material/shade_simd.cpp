@@ -139,17 +139,10 @@ struct Streams {
 HWY_INLINE void ShadeVector(DF df, const ShadeJob& job, const AnalyticLighting& lighting, const Streams& s,
                             const float* M, size_t k, bool fast_smith, VF& cx, VF& cy, VF& cz, VF& roughness,
                             VF& specular, VF& lo_x, VF& lo_y, VF& lo_z) {
-    VF ux = hn::LoadU(df, s.nx + k), uy = hn::LoadU(df, s.ny + k), uz = hn::LoadU(df, s.nz + k);
-    VF wx = hn::LoadU(df, s.vx + k), wy = hn::LoadU(df, s.vy + k), wz = hn::LoadU(df, s.vz + k);
-    const MF has_n = Normalize(df, ux, uy, uz);  // (ux, uy, uz): the unit normal where has_n
-    const MF has_v = Normalize(df, wx, wy, wz);  // (wx, wy, wz): the unit view where has_v
-    // Both unusable: n = v = +z; one unusable: it takes the other.
-    const VF zero = hn::Zero(df), one = hn::Set(df, 1.0f);
+    const VF ux = hn::LoadU(df, s.nx + k), uy = hn::LoadU(df, s.ny + k), uz = hn::LoadU(df, s.nz + k);
+    const VF wx = hn::LoadU(df, s.vx + k), wy = hn::LoadU(df, s.vy + k), wz = hn::LoadU(df, s.vz + k);
     VF nx, ny, nz, vx, vy, vz;
-    Select3(has_v, wx, wy, wz, zero, zero, one, nx, ny, nz);
-    Select3(has_n, ux, uy, uz, nx, ny, nz, nx, ny, nz);
-    Select3(has_n, ux, uy, uz, zero, zero, one, vx, vy, vz);
-    Select3(has_v, wx, wy, wz, vx, vy, vz, vx, vy, vz);
+    UnitNormalAndView(df, ux, uy, uz, wx, wy, wz, nx, ny, nz, vx, vy, vz);
     const VF bx = hn::LoadU(df, s.br + k), by = hn::LoadU(df, s.bg + k), bz = hn::LoadU(df, s.bb + k);
     float k_d, k_s;
     if (job.wet) {
@@ -157,7 +150,7 @@ HWY_INLINE void ShadeVector(DF df, const ShadeJob& job, const AnalyticLighting& 
         // Paper 2.3.1-2.3.2 (brdf.cpp's wet_dark_color and wet_surface_mix):
         // T = beta A + (1 - beta) B; C = (1 - M) B + M T; R = (1 - M) J + M K; S = (1 - M) Y + M Z.
         const VF m = hn::Load(df, M + k);
-        const VF dry = hn::Sub(one, m);
+        const VF dry = hn::Sub(hn::Set(df, 1.0f), m);
         const VF beta = hn::Set(df, p.beta), rest = hn::Set(df, 1.0f - p.beta);
         const auto mix = [&](VF b, float a) {
             const VF t = hn::Add(hn::Mul(beta, hn::Set(df, a)), hn::Mul(rest, b));

@@ -1,6 +1,6 @@
 // Per-target lane helpers for 3-vectors, shared by the Highway kernels of shade_simd.cpp and
-// probe_simd.cpp: dot product, scale, select and the normalization of shade.cpp's
-// normalize_into, each in the scalar code's operation order so the kernels keep its bits.
+// probe_simd.cpp: dot product, scale, select, the normalization of shade.cpp's
+// normalize_into and the choice of n and v, each in the scalar code's operation order so the kernels keep its bits.
 // Included once per target after <hwy/highway.h> (Highway's -inl.h convention: the guard
 // toggles with HWY_TARGET_TOGGLE).
 #if defined(WETCLOTH_MATERIAL_SIMD_VEC3_INL_H_) == defined(HWY_TARGET_TOGGLE)
@@ -73,6 +73,20 @@ HWY_INLINE MF Normalize(DF df, VF& x, VF& y, VF& z) {
     const VF q_length2 = hn::IfThenElse(direct, length2, scaled_length2);
     Scale3(x, y, z, hn::Div(one, hn::Sqrt(q_length2)));
     return hn::Or(direct, rescaled);
+}
+
+// unit_vectors.h's unit_normal_and_view: (ux, uy, uz) and (wx, wy, wz) normalized into n and v;
+// where one has no direction it takes the other's, and where neither has, both are +z.
+HWY_INLINE void UnitNormalAndView(DF df, VF ux, VF uy, VF uz, VF wx, VF wy, VF wz, VF& nx, VF& ny, VF& nz, VF& vx,
+                                  VF& vy, VF& vz) {
+    namespace hn = hwy::HWY_NAMESPACE;
+    const MF has_n = Normalize(df, ux, uy, uz);
+    const MF has_v = Normalize(df, wx, wy, wz);
+    const VF zero = hn::Zero(df), one = hn::Set(df, 1.0f);
+    Select3(has_v, wx, wy, wz, zero, zero, one, nx, ny, nz);
+    Select3(has_n, ux, uy, uz, nx, ny, nz, nx, ny, nz);
+    Select3(has_n, ux, uy, uz, zero, zero, one, vx, vy, vz);
+    Select3(has_v, wx, wy, wz, vx, vy, vz, vx, vy, vz);
 }
 
 #endif  // HWY_TARGET != HWY_SCALAR
