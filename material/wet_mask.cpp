@@ -107,4 +107,46 @@ float mask_M_filtered(const WetParams& params, glm::vec2 uv, glm::vec2 duv_dx, g
     return mask_M_filtered(D, fw, w);
 }
 
+// --- Batch references ------------------------------------------------------------------------
+
+void mask_D_batch_reference(const WetParams& params, const float* u, const float* v, float* out, size_t n) {
+    for (size_t k = 0; k < n; ++k) out[k] = mask_D(params, glm::vec2(u[k], v[k]));
+}
+
+void moving_term_batch_reference(const WetParams& params, const WetFrame& wf, const float* px, const float* py,
+                                 const float* pz, float* out, size_t n) {
+    for (size_t k = 0; k < n; ++k) out[k] = moving_term(params, wf, glm::vec3(px[k], py[k], pz[k]));
+}
+
+// w_P(t) = (t + moving) - static  (paper 2.2)
+void mask_threshold_batch_reference(const WetParams& params, const WetFrame& wf, const float* px, const float* py,
+                                    const float* pz, float* out, size_t n) {
+    for (size_t k = 0; k < n; ++k) {
+        const glm::vec3 p(px[k], py[k], pz[k]);
+        out[k] = mask_threshold(wf.time, moving_term(params, wf, p), static_term(params, p));
+    }
+}
+
+// M = mask_M(D(uv), w_P(t))  (paper 2.1-2.2)
+void mask_M_batch_reference(const WetParams& params, const WetFrame& wf, const float* u, const float* v,
+                            const float* px, const float* py, const float* pz, float* out, size_t n) {
+    for (size_t k = 0; k < n; ++k) {
+        const glm::vec3 p(px[k], py[k], pz[k]);
+        const float w = mask_threshold(wf.time, moving_term(params, wf, p), static_term(params, p));
+        out[k] = mask_M(mask_D(params, glm::vec2(u[k], v[k])), w);
+    }
+}
+
+// M with the print edge filtered over the pixel footprint (wet_mask.h, spec 2.2's quality option)
+void mask_M_filtered_batch_reference(const WetParams& params, const WetFrame& wf, const float* u, const float* v,
+                                     const float* dudx, const float* dvdx, const float* dudy, const float* dvdy,
+                                     const float* px, const float* py, const float* pz, float* out, size_t n) {
+    for (size_t k = 0; k < n; ++k) {
+        const glm::vec3 p(px[k], py[k], pz[k]);
+        const float w = mask_threshold(wf.time, moving_term(params, wf, p), static_term(params, p));
+        out[k] =
+            mask_M_filtered(params, glm::vec2(u[k], v[k]), glm::vec2(dudx[k], dvdx[k]), glm::vec2(dudy[k], dvdy[k]), w);
+    }
+}
+
 }  // namespace wc

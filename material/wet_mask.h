@@ -6,6 +6,7 @@
 #include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
 
+#include <cstddef>
 #include <cstdint>
 
 namespace wc {
@@ -52,5 +53,20 @@ float mask_M_filtered(float D, float fw, float w);
 // print's edge D moves far more than w. A non-finite uv + duv (NaN or infinite derivatives)
 // gives fw = 0: the hard step.
 float mask_M_filtered(const WetParams& params, glm::vec2 uv, glm::vec2 duv_dx, glm::vec2 duv_dy, float w);
+
+// --- Batch references ------------------------------------------------------------------------
+// The scalar references of the batch mask kernels, with the signatures of their SIMD twins
+// (noise_simd.h: mask_D_batch_simd and so on): the point functions above, one point at a time.
+
+void mask_D_batch_reference(const WetParams& params, const float* u, const float* v, float* out, size_t n);
+void moving_term_batch_reference(const WetParams& params, const WetFrame& wf, const float* px, const float* py,
+                                 const float* pz, float* out, size_t n);
+void mask_threshold_batch_reference(const WetParams& params, const WetFrame& wf, const float* px, const float* py,
+                                    const float* pz, float* out, size_t n);
+void mask_M_batch_reference(const WetParams& params, const WetFrame& wf, const float* u, const float* v,
+                            const float* px, const float* py, const float* pz, float* out, size_t n);
+void mask_M_filtered_batch_reference(const WetParams& params, const WetFrame& wf, const float* u, const float* v,
+                                     const float* dudx, const float* dvdx, const float* dudy, const float* dvdy,
+                                     const float* px, const float* py, const float* pz, float* out, size_t n);
 
 }  // namespace wc
