@@ -2,8 +2,8 @@
 # Depends on material/ (down) and never on apps/ or perf/ (up).
 set(WETCLOTH_ENGINE_SOURCES
   # core: the one error type, one-line text, JSON fields, named values, guarded file reads,
-  # staged (atomic) writes
-  core/fs_guard.cpp core/staged_file.cpp core/text.cpp core/json_fields.cpp
+  # staged (atomic) writes, the parallel-loop seam (oneTBB or std::thread)
+  core/fs_guard.cpp core/staged_file.cpp core/text.cpp core/json_fields.cpp core/parallel.cpp
   # scene: the in-memory scene, textures, the built-in scene
   scene/scene.cpp scene/texture.cpp scene/default_scene.cpp
   # gltf: the glTF 2.0 loader, one file per section in the order they run (gltf_loader.cpp)
@@ -28,3 +28,15 @@ target_include_directories(wetcloth_engine PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(wetcloth_engine
   PUBLIC wetcloth_material glm::glm
   PRIVATE wetcloth_options TinyGLTF::TinyGLTF PkgConfig::OIIO TBB::tbb embree hwy::hwy)
+
+# The parallel-loop back end (engine/core/parallel.h): oneTBB, or plain std::thread for the
+# ThreadSanitizer build (Debian's oneTBB is not instrumented). The tsan preset picks std.
+set(WETCLOTH_THREADS "tbb" CACHE STRING "Back end of the engine's parallel loops: tbb or std")
+set_property(CACHE WETCLOTH_THREADS PROPERTY STRINGS tbb std)
+if(WETCLOTH_THREADS STREQUAL "std")
+  find_package(Threads REQUIRED)
+  target_compile_definitions(wetcloth_engine PUBLIC WETCLOTH_THREADS_STD=1)
+  target_link_libraries(wetcloth_engine PUBLIC Threads::Threads)
+elseif(NOT WETCLOTH_THREADS STREQUAL "tbb")
+  message(FATAL_ERROR "WETCLOTH_THREADS is '${WETCLOTH_THREADS}': it must be tbb or std")
+endif()

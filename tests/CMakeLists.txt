@@ -18,6 +18,7 @@ set(WETCLOTH_TEST_DEFINITIONS
 
 # engine/: one folder per stage, as engine/ is laid out.
 set(WETCLOTH_ENGINE_TESTS
+  engine/core/test_parallel.cpp
   engine/scene/test_texture.cpp
   engine/gltf/test_gltf_loader.cpp
   engine/raster/test_raster.cpp engine/raster/test_tile_kernels.cpp

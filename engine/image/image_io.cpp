@@ -1,10 +1,10 @@
 #include "engine/image/image_io.h"
 
 #include "engine/core/error.h"
+#include "engine/core/parallel.h"
 #include "engine/core/staged_file.h"
 #include "wetcloth/material/colour.h"
 
-#include <tbb/parallel_for.h>
 #include <OpenImageIO/imageio.h>
 
 #include <algorithm>
@@ -77,9 +77,9 @@ std::vector<unsigned char> frame_to_srgb8(const Frame& frame) {
     // Exact table search per value (no pow), in row chunks over the cores: the resolve stage of
     // a frame was a third of its time with one pow per channel on one thread.
     const size_t row = size_t(frame.width) * 3, rows = row ? frame.rgb.size() / row : 0;
-    tbb::parallel_for(tbb::blocked_range<size_t>(0, rows, 16), [&](const tbb::blocked_range<size_t>& r) {
-        srgb8_encode_batch(frame.rgb.data() + r.begin() * row, frame.exposure, bytes.data() + r.begin() * row,
-                           (r.end() - r.begin()) * row);
+    parallel_for_ranges(0, rows, 16, [&](size_t begin, size_t end) {
+        srgb8_encode_batch(frame.rgb.data() + begin * row, frame.exposure, bytes.data() + begin * row,
+                           (end - begin) * row);
     });
     const size_t done = rows * row;  // a frame whose rgb is not whole rows (never from the renderer)
     srgb8_encode_batch(frame.rgb.data() + done, frame.exposure, bytes.data() + done, frame.rgb.size() - done);

@@ -6,7 +6,6 @@
 #include "engine/raster/clip.h"
 
 #include <glm/mat3x3.hpp>
-#include <tbb/parallel_for.h>
 
 #include <algorithm>
 #include <array>
@@ -45,7 +44,7 @@ inline void bin_triangle(pipeline_detail::Chunk& chunk, BinnedTriangle& bt, uint
 }  // namespace
 
 void Renderer::Impl::vertex_stage() {
-    tbb::parallel_for(size_t(0), scene.instances.size(), [&](size_t i) {
+    parallel_for(size_t(0), scene.instances.size(), [&](size_t i) {
         const Mesh& mesh = scene.meshes[scene.instances[i].mesh];
         InstanceVertices& out = vertices[i];
         const size_t n = mesh.positions.size();
@@ -62,8 +61,7 @@ void Renderer::Impl::vertex_stage() {
         out.derivatives = material.base_color.texture >= 0 || (settings.quality.mask_filter && material.wet);
         out.needs_uv = material.base_color.texture >= 0 || material.wet;
         out.needs_position = material.wet;
-        tbb::parallel_for(tbb::blocked_range<size_t>(0, n, 4096),
-                          [&](const tbb::blocked_range<size_t>& r) { transform_vertices(i, r.begin(), r.end()); });
+        parallel_for_ranges(0, n, 4096, [&](size_t begin, size_t end) { transform_vertices(i, begin, end); });
     });
 }
 

@@ -4,8 +4,6 @@
 
 #include <glm/gtc/matrix_inverse.hpp>
 #include <glm/gtc/matrix_transform.hpp>
-#include <tbb/info.h>
-#include <tbb/parallel_for.h>
 
 #include <algorithm>
 #include <string>
@@ -101,17 +99,11 @@ void Renderer::Impl::prepare_frame() {
 }
 
 void Renderer::Impl::use_threads(int requested) {
-    const int threads = requested > 0 ? requested : tbb::info::default_concurrency();
-    if (arena && arena_threads == threads) return;
-    // TBB caps workers at the core count unless told otherwise; a user asking for more
-    // threads (oversubscription, or the determinism tests) gets them. Kept for the
-    // renderer's life: changing the limit every frame would churn TBB's worker pool.
-    allow_threads.reset();
-    if (threads > tbb::info::default_concurrency())
-        allow_threads =
-            std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, size_t(threads));
-    arena = std::make_unique<tbb::task_arena>(threads);
-    arena_threads = threads;
+    const int threads = requested > 0 ? requested : default_concurrency();
+    if (arena && arena->threads() == threads) return;
+    // Kept for the renderer's life: a new arena every frame would churn TBB's worker pool.
+    arena.reset();
+    arena = std::make_unique<ThreadArena>(threads);
 }
 
 // The frame's size, constants and kernels, and every per-thread tally and the profile reset.
@@ -144,13 +136,13 @@ void Renderer::Impl::run_stages(Frame& frame) {
     vertex_stage();
     tm.vertex_ms = ms_since(t);
     t = Clock::now();
-    tbb::parallel_for(size_t(0), chunks.size(), [&](size_t c) { triangle_stage(chunks[c]); });
+    parallel_for(size_t(0), chunks.size(), [&](size_t c) { triangle_stage(chunks[c]); });
     tm.setup_bin_ms = ms_since(t);
     t = Clock::now();
     merge_bins();
     tm.merge_ms = ms_since(t);
     t = Clock::now();
-    tbb::parallel_for(0, tiles_x * tiles_y, [&](int tile) { tile_stage(tile, frame); });
+    parallel_for(0, tiles_x * tiles_y, [&](int tile) { tile_stage(tile, frame); });
     tm.tiles_ms = ms_since(t);
 }
 

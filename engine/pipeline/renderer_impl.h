@@ -4,16 +4,13 @@
 // profile's per-block charges). README "Pipeline" describes the stages.
 #pragma once
 
+#include "engine/core/parallel.h"
 #include "engine/pipeline/renderer.h"
 #include "engine/raster/raster.h"
 #include "engine/raster/tile_kernels.h"
 #include "wetcloth/material/probe.h"
 #include "wetcloth/material/shade.h"
 #include "wetcloth/material/wet_mask.h"
-
-#include <tbb/enumerable_thread_specific.h>
-#include <tbb/global_control.h>
-#include <tbb/task_arena.h>
 
 #include <array>
 #include <chrono>
@@ -195,10 +192,8 @@ struct Renderer::Impl {
     std::vector<Chunk> chunks;
     std::vector<uint32_t> tile_offsets, tile_fill;
     std::vector<const SetupTriangle*> tile_triangles;  // per tile, submission order
-    tbb::enumerable_thread_specific<TileScratch> scratch;
-    std::unique_ptr<tbb::global_control> allow_threads;
-    std::unique_ptr<tbb::task_arena> arena;
-    int arena_threads = -1;
+    PerThread<TileScratch> scratch;
+    std::unique_ptr<ThreadArena> arena;
     std::vector<ProbeView> probes;
     std::vector<int> instance_probe;  // per instance, or empty
 

@@ -6,6 +6,7 @@
 #include "engine/raytrace/world_geometry.h"
 #include "engine/core/error.h"
 #include "engine/core/json_fields.h"
+#include "engine/core/parallel.h"
 #include "engine/core/text.h"
 #include "engine/image/image_io.h"
 #include "engine/pipeline/pipeline.h"
@@ -18,9 +19,6 @@
 #include <OpenImageIO/imageio.h>
 #include <embree3/rtcore.h>
 #include <nlohmann/json.hpp>
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
-#include <tbb/task_arena.h>
 
 #include <glm/geometric.hpp>
 
@@ -494,10 +492,10 @@ BakedProbe ProbeBaker::bake(const ProbeSpec& spec, const BakeSettings& settings)
     for (auto& f : base.face) f.assign(size_t(size) * size_t(size) * 3, 0.0f);
     BakedProbe probe;
     probe.spec = spec;
-    tbb::task_arena arena(settings.threads > 0 ? settings.threads : tbb::task_arena::automatic);
+    ThreadArena arena(settings.threads);
     arena.execute([&] {
-        tbb::parallel_for(tbb::blocked_range<int>(0, kCubeFaces * size), [&](const tbb::blocked_range<int>& rows) {
-            for (int row = rows.begin(); row < rows.end(); ++row) {
+        parallel_for_ranges(0, size_t(kCubeFaces) * size_t(size), 1, [&](size_t begin, size_t end) {
+            for (int row = int(begin); row < int(end); ++row) {
                 const int face = row / size, y = row % size;
                 float* out = base.face[size_t(face)].data() + size_t(y) * size_t(size) * 3;
                 for (int x = 0; x < size; ++x) {

@@ -7,6 +7,7 @@
 #include "engine/reference/reference.h"
 
 #include "engine/core/error.h"
+#include "engine/core/parallel.h"
 #include "engine/raster/raster.h"
 #include "engine/raytrace/embree_device.h"
 #include "engine/raytrace/world_geometry.h"
@@ -16,11 +17,6 @@
 #include <embree3/rtcore.h>
 #include <glm/geometric.hpp>
 #include <glm/mat3x3.hpp>
-#include <tbb/blocked_range.h>
-#include <tbb/global_control.h>
-#include <tbb/info.h>
-#include <tbb/parallel_for.h>
-#include <tbb/task_arena.h>
 
 #include <algorithm>
 #include <atomic>
@@ -260,11 +256,7 @@ ReferenceStats render_reference(const Scene& scene, const ReferenceSettings& set
     const FrameSetup setup = make_frame_setup(scene, width, height);
     const RayCamera camera = make_ray_camera(scene, setup, width, height);
 
-    const int threads = settings.threads > 0 ? settings.threads : tbb::info::default_concurrency();
-    std::unique_ptr<tbb::global_control> allow;
-    if (threads > tbb::info::default_concurrency())
-        allow = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, size_t(threads));
-    tbb::task_arena arena(threads);
+    ThreadArena arena(settings.threads);
     reset_frame(scene, width, height, frame);
 
     const WorldGeometry<double> world = build_world_geometry<double>(scene, VertexRule::Shading);
@@ -274,9 +266,9 @@ ReferenceStats render_reference(const Scene& scene, const ReferenceSettings& set
     arena.execute([&] {
         rtc = EmbreeScene(device, world);
         const ReferenceTracer tracer{scene, settings, setup.lighting, camera, world, rtc.get()};
-        tbb::parallel_for(tbb::blocked_range<int>(0, height, 1), [&](const tbb::blocked_range<int>& rows) {
+        parallel_for_ranges(0, size_t(height), 1, [&](size_t begin, size_t end) {
             SampleCounts counts;
-            for (int y = rows.begin(); y < rows.end(); ++y)
+            for (int y = int(begin); y < int(end); ++y)
                 for (int x = 0; x < width; ++x)
                     tracer.render_pixel(x, y, &frame.rgb[(size_t(y) * width + x) * 3], counts);
             hits += counts.hits;
