@@ -18,6 +18,14 @@ set(WETCLOTH_SHARED_DIR "${CMAKE_SOURCE_DIR}/../shared" CACHE PATH "Folder holdi
 get_filename_component(WETCLOTH_SHARED_DIR "${WETCLOTH_SHARED_DIR}" ABSOLUTE)
 
 option(WETCLOTH_BUILD_TESTS "Build the Catch2 test suite" ON)
+# wetcloth view (apps/view/, README "wetcloth view") needs SDL2: on by default on native builds,
+# off when cross-compiling (the aarch64 build of the engine and app needs no SDL2).
+if(CMAKE_CROSSCOMPILING)
+  set(WETCLOTH_VIEW_DEFAULT OFF)
+else()
+  set(WETCLOTH_VIEW_DEFAULT ON)
+endif()
+option(WETCLOTH_VIEW "Build the wetcloth view command (an SDL2 window; needs libsdl2-dev)" ${WETCLOTH_VIEW_DEFAULT})
 
 include(GNUInstallDirs)
 include(cmake/Dependencies.cmake)

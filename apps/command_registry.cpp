@@ -5,6 +5,9 @@
 #include "apps/commands.h"
 #include "perf/core_scaling.h"
 #include "perf/noise_bench.h"
+#ifdef WETCLOTH_VIEW
+#include "apps/view/view_command.h"
+#endif
 
 #include <CLI/CLI.hpp>
 
@@ -69,6 +72,11 @@ std::vector<Command> make_commands() {
                 add_compare_options, run_compare),
         command("profile", "Per-stage costs of a frame, its counters, a cost heatmap, and a verdict per device budget",
                 add_profile_options, run_profile),
+#ifdef WETCLOTH_VIEW
+        command("view",
+                "Show the frames in a window (SDL2): camera, time, modes and quality under the keys, costs on screen",
+                add_view_options, run_view),
+#endif
     };
 }
 

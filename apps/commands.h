@@ -142,5 +142,8 @@ struct ProfileOptions {
 };
 void add_profile_options(CLI::App& command, ProfileOptions& options);
 int run_profile(const ProfileOptions& options);
+// The host clock the budget model converts host time with: `given` (--host-ghz), else
+// devices/host.json's clock_ghz, else 3.6.
+double host_clock_ghz(std::optional<double> given);
 
 }  // namespace wc::app

@@ -59,14 +59,18 @@ std::vector<DeviceProfile> load_devices(const ProfileOptions& o) {
     return devices;
 }
 
+}  // namespace
+
 // --host-ghz, else devices/host.json's clock, else kDefaultHostGhz.
-double host_clock_ghz(const ProfileOptions& o) {
-    if (o.host_ghz) return *o.host_ghz;
+double host_clock_ghz(std::optional<double> given) {
+    if (given) return *given;
     fs::path host_file = fs::path(WETCLOTH_DEVICES_DIR) / "host.json";
     std::error_code ec;
     if (fs::is_regular_file(host_file, ec)) return load_device_profile(host_file.string()).clock_ghz;
     return kDefaultHostGhz;
 }
+
+namespace {
 
 // Each device: its threads (up to the host's cores), its SIMD width, its size; the requested
 // run is reused where the device would render it the same way.
@@ -112,7 +116,7 @@ void add_profile_options(CLI::App& cmd, ProfileOptions& o) {
 int run_profile(const ProfileOptions& o) {
     const HeatmapField field = check_profile_options(o);
     const std::vector<DeviceProfile> devices = load_devices(o);
-    const double host_ghz = host_clock_ghz(o);
+    const double host_ghz = host_clock_ghz(o.host_ghz);
 
     Prepared prepared = prepare(o.scene);
     if (o.time) prepared.settings.time = *o.time;

@@ -45,6 +45,26 @@ target_compile_definitions(wetcloth_app_tests PRIVATE ${WETCLOTH_TEST_DEFINITION
 add_dependencies(wetcloth_app_tests wetcloth)
 catch_discover_tests(wetcloth_app_tests TEST_PREFIX "app: ")
 
+# wetcloth view (apps/view/): its own executable, each tag one CTest test run under xvfb-run
+# with SDL's software renderer (a 24-bit screen, so the window's pixels are the frame's bytes);
+# one Xvfb at a time (RESOURCE_LOCK): concurrent `xvfb-run -a` can race for a display number.
+if(WETCLOTH_VIEW)
+  find_program(WETCLOTH_XVFB_RUN xvfb-run)
+  if(NOT WETCLOTH_XVFB_RUN)
+    message(FATAL_ERROR "wetcloth: xvfb-run not found (the wetcloth view tests run under Xvfb). Install it with:\n  sudo apt-get install -y xvfb xauth\nor configure with -DWETCLOTH_VIEW=OFF")
+  endif()
+  add_executable(wetcloth_view_tests main.cpp support.cpp app/test_cli_view.cpp)
+  target_link_libraries(wetcloth_view_tests PRIVATE wetcloth_engine wetcloth_options Catch2::Catch2 PkgConfig::OIIO)
+  target_compile_definitions(wetcloth_view_tests PRIVATE ${WETCLOTH_TEST_DEFINITIONS})
+  add_dependencies(wetcloth_view_tests wetcloth)
+  foreach(tag screenshot script close nodisplay)
+    add_test(NAME "app: view [${tag}] (under xvfb-run)"
+      COMMAND ${WETCLOTH_XVFB_RUN} -a -s "-screen 0 1280x1024x24" $<TARGET_FILE:wetcloth_view_tests> --warn NoTests "[${tag}]")
+    set_tests_properties("app: view [${tag}] (under xvfb-run)" PROPERTIES RESOURCE_LOCK xvfb
+      ENVIRONMENT "SDL_VIDEODRIVER=x11;SDL_RENDER_DRIVER=software")
+  endforeach()
+endif()
+
 # Hard cases: the generated malformed-scene corpus (tests/hard/) in the engine tests,
 # which also run the app on each case.
 if(NOT TARGET wetcloth_hard_corpus)

@@ -98,6 +98,21 @@ void write_linear_image(const std::string& path, const Frame& frame) {
     image.commit();
 }
 
+void write_rgb8_image(const std::string& path, int width, int height, const std::vector<unsigned char>& rgb) {
+    if (width < 1 || height < 1 || rgb.size() != size_t(width) * size_t(height) * 3)
+        fail(path + ": " + std::to_string(rgb.size()) + " bytes are not a " + std::to_string(width) + "x" +
+             std::to_string(height) + " RGB image");
+    const std::string temp = staged_path(path);
+    try {
+        write_pixels(path, temp, width, height, OIIO::TypeDesc::UINT8, rgb.data());
+    } catch (...) {
+        std::error_code ignored;
+        fs::remove(temp, ignored);
+        throw;
+    }
+    rename_into_place(temp, path);
+}
+
 ImageRGB read_image_rgb(const std::string& path) {
     auto in = OIIO::ImageInput::open(path);
     if (!in) fail(path + ": cannot read image (" + OIIO::geterror() + ")");

@@ -37,6 +37,9 @@ private:
 // Writes the frame as 8-bit sRGB, or as linear float; each through a StagedImage.
 void write_srgb_image(const std::string& path, const Frame& frame);
 void write_linear_image(const std::string& path, const Frame& frame);
+// Writes 8-bit RGB bytes (interleaved, rows top to bottom, width x height x 3) as they are,
+// staged and renamed into place like the frame writers: a screen capture, for instance.
+void write_rgb8_image(const std::string& path, int width, int height, const std::vector<unsigned char>& rgb);
 
 // Reads an image as float RGB in its stored encoding (no colour conversion); for tests and tools.
 struct ImageRGB {
