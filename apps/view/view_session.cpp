@@ -78,7 +78,7 @@ struct Controls {
 
 // Per-frame times of the loop, and their medians for the exit line.
 struct LoopTimes {
-    double render = 0, srgb = 0, overlay = 0, upload = 0, present = 0, interval = 0, fps = 0;
+    double render = 0, srgb = 0, overlay = 0, upload = 0, copy = 0, present = 0, interval = 0, fps = 0;
 };
 
 class ViewSession {
@@ -116,7 +116,7 @@ private:
     std::vector<unsigned char> shot_;  // the last presented frame, read back (--screenshot)
     int shot_width_ = 0, shot_height_ = 0;
     LoopTimes last_;
-    std::vector<double> render_ms_, srgb_ms_, overlay_ms_, upload_ms_, present_ms_, interval_ms_;
+    std::vector<double> render_ms_, srgb_ms_, overlay_ms_, upload_ms_, copy_ms_, present_ms_, interval_ms_;
 };
 
 ViewSession::ViewSession(const ViewOptions& o, Prepared& p, std::optional<DeviceProfile> device, ScriptPlayer& player)
@@ -281,8 +281,8 @@ std::vector<std::string> ViewSession::hud_lines() const {
     std::vector<std::string> lines;
     lines.push_back(std::to_string(frame_.width) + "x" + std::to_string(frame_.height) + "  " + fixed(last_.fps, 1) +
                     " fps  frame " + fixed(last_.interval, 1) + " ms  render " + fixed(last_.render, 1) + "  srgb " +
-                    fixed(last_.srgb, 2) + "  upload " + fixed(last_.upload, 2) + "  present " +
-                    fixed(last_.present, 2) + " ms");
+                    fixed(last_.srgb, 2) + "  upload " + fixed(last_.upload, 2) + "  copy " + fixed(last_.copy, 2) +
+                    "  present " + fixed(last_.present, 2) + " ms");
     lines.push_back("t " + fixed(s.time, 3) + (controls_.playing ? "  playing " : "  paused ") +
                     fixed(controls_.speed, 3) + "/s  mode " + shading_mode_name(s.mode) + "  kernels " +
                     kernel_path_name(s.kernels) + " " + active_simd_target().name);
@@ -345,7 +345,7 @@ void ViewSession::draw_and_present() {
     SDL_SetRenderDrawColor(renderer_.get(), 0, 0, 0, 255);
     SDL_RenderClear(renderer_.get());
     SDL_RenderCopy(renderer_.get(), texture_.get(), nullptr, &dst);
-    last_.present = ms_since(start);
+    last_.copy = ms_since(start);
     if (!options_.screenshot.empty()) {
         // Read back before the present (after it the back buffer is undefined): what the window
         // shows. Not part of the timed presentation.
@@ -357,7 +357,7 @@ void ViewSession::draw_and_present() {
     }
     start = Clock::now();
     SDL_RenderPresent(renderer_.get());
-    last_.present += ms_since(start);
+    last_.present = ms_since(start);
 }
 
 void ViewSession::print_summary(int64_t frames, double seconds) const {
@@ -366,11 +366,11 @@ void ViewSession::print_summary(int64_t frames, double seconds) const {
                 (long long)frames, s.width, s.height, s.time, controls_.speed, controls_.playing ? "yes" : "no",
                 shading_mode_name(s.mode), camera_.moved() ? "moved" : "scene", format_orbit(camera_.orbit()).c_str());
     std::printf("view timing: fps=%.2f interval_ms=%.3f render_ms=%.3f srgb_ms=%.3f overlay_ms=%.3f upload_ms=%.3f "
-                "present_ms=%.3f "
+                "copy_ms=%.3f present_ms=%.3f "
                 "(medians; SDL video %s, renderer %s)\n",
                 seconds > 0.0 ? double(frames) / seconds : 0.0, median_of(interval_ms_), median_of(render_ms_),
-                median_of(srgb_ms_), median_of(overlay_ms_), median_of(upload_ms_), median_of(present_ms_),
-                SDL_GetCurrentVideoDriver(), renderer_name_.c_str());
+                median_of(srgb_ms_), median_of(overlay_ms_), median_of(upload_ms_), median_of(copy_ms_),
+                median_of(present_ms_), SDL_GetCurrentVideoDriver(), renderer_name_.c_str());
     if (device_ && frames > 0) std::printf("view device %s\n", verdict_line().c_str());
 }
 
@@ -397,6 +397,7 @@ int ViewSession::run() {
         srgb_ms_.push_back(last_.srgb);
         overlay_ms_.push_back(last_.overlay);
         upload_ms_.push_back(last_.upload);
+        copy_ms_.push_back(last_.copy);
         present_ms_.push_back(last_.present);
         if (options_.fps > 0.0)
             std::this_thread::sleep_until(frame_start + std::chrono::duration_cast<Clock::duration>(

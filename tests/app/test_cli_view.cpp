@@ -119,21 +119,20 @@ TEST_CASE("cli view: a scripted drag orbits and the wheel zooms as documented; -
           "[view][script]") {
     const std::string dir = scratch_dir("view-orbit");
     auto at = [&](const char* name) { return q(in_dir(dir, name)); };
-    const std::string drag = script(dir, "drag.txt", "frame 1 drag 40 -20\n");
-    const std::string wheel = script(dir, "wheel.txt", "frame 0 wheel 2\n");
+    const std::string drag = script(dir, "drag.txt", "frame 1 drag 40 -20\nframe 1 wheel 2\n");
     std::vector<Result> r = app_batch({
         {"view " + kFrame + " --no-hud --frames 1 --screenshot " + at("still.png"), ""},
         {"view " + kFrame + " --no-hud --frames 2 --script " + q(drag) + " --screenshot " + at("drag.png"), ""},
-        {"view " + kFrame + " --no-hud --frames 1 --script " + q(wheel), ""},
     });
     for (const Result& x : r) require_ok(x);
-    const std::vector<double> still = orbit(r[0].out), dragged = orbit(r[1].out), zoomed = orbit(r[2].out);
+    const std::vector<double> still = orbit(r[0].out), dragged = orbit(r[1].out);
     CHECK(field(r[1].out, "camera") == "moved");
-    // Dragging 40 px right turns the eye 10 degrees the other way; 20 px up raises it 5 degrees.
+    // Dragging 40 px right turns the eye 10 degrees the other way; 20 px up raises it 5 degrees;
+    // two wheel notches make the distance x 0.9 x 0.9; the pivot stays.
     CHECK(dragged[0] == Approx(still[0] - 10.0).margin(1e-4));
     CHECK(dragged[1] == Approx(still[1] + 5.0).margin(1e-4));
-    for (int i = 2; i < 6; ++i) CHECK(dragged[i] == Approx(still[i]).margin(1e-6));
-    CHECK(zoomed[2] == Approx(still[2] * 0.81).epsilon(1e-5));  // two notches of x 0.9
+    CHECK(dragged[2] == Approx(still[2] * 0.81).epsilon(1e-5));
+    for (int i = 3; i < 6; ++i) CHECK(dragged[i] == Approx(still[i]).margin(1e-6));
     CHECK(read_bytes(in_dir(dir, "drag.png")) != read_bytes(in_dir(dir, "still.png")));
     Result again = app("view " + kFrame + " --no-hud --frames 1 --orbit " + field(r[1].out, "orbit") +
                        " --screenshot " + at("again.png"));
