@@ -116,13 +116,19 @@ struct LineParser {
             e.wheel.preciseY = float(e.wheel.y);
             e.wheel.direction = SDL_MOUSEWHEEL_NORMAL;
             out.push_back(e);
+        } else if (kind == "resize") {
+            SDL_Event e{};
+            e.type = script_resize_event();
+            e.user.code = int(integer("W", 1, 8192));
+            e.user.data1 = reinterpret_cast<void*>(intptr_t(integer("H", 1, 8192)));
+            out.push_back(e);
         } else if (kind == "close") {
             SDL_Event e{};
             e.type = SDL_WINDOWEVENT;
             e.window.event = SDL_WINDOWEVENT_CLOSE;
             out.push_back(e);
         } else {
-            bad("unknown event '" + kind + "' (key, press, release, move, drag, wheel, close)");
+            bad("unknown event '" + kind + "' (key, press, release, move, drag, wheel, resize, close)");
         }
         std::string rest;
         if (words >> rest) bad("unexpected '" + rest + "' at the end of the line");
@@ -130,6 +136,11 @@ struct LineParser {
 };
 
 }  // namespace
+
+uint32_t script_resize_event() {
+    static const uint32_t type = SDL_RegisterEvents(1);
+    return type;
+}
 
 std::vector<ScriptEvent> load_script(const std::string& path) {
     std::ifstream file(path);
@@ -172,7 +183,9 @@ void push_all(std::vector<SDL_Event> events, uint32_t window_id) {
             case SDL_MOUSEMOTION: e.motion.windowID = window_id; break;
             case SDL_MOUSEWHEEL: e.wheel.windowID = window_id; break;
             case SDL_WINDOWEVENT: e.window.windowID = window_id; break;
-            default: break;
+            default:
+                if (e.type >= SDL_USEREVENT) e.user.windowID = window_id;
+                break;
         }
         e.common.timestamp = SDL_GetTicks();
         SDL_PushEvent(&e);

@@ -10,7 +10,8 @@
 // and a release; shift+NAME holds shift), press X Y [left|middle|right], release X Y [BUTTON],
 // move X Y [BUTTON] (motion to X, Y with BUTTON held, relative to the last position),
 // drag DX DY [BUTTON] (press at the last mouse position, move by DX, DY, release), wheel N (N notches,
-// positive towards the scene), close (the window's close button).
+// positive towards the scene), resize W H (the window resized to W x H, as a user dragging its
+// border would), close (the window's close button).
 #pragma once
 
 #include <SDL.h>
@@ -26,6 +27,9 @@ struct ScriptEvent {
     int64_t when = 0;               // frame index or milliseconds
     std::vector<SDL_Event> events;  // what it pushes, in order (window ids filled when pushed)
 };
+
+// The event type of a scripted resize (an SDL user event: code = width, data1 = height).
+uint32_t script_resize_event();
 
 // Parses a script; wc::Error("FILE line N: ...") on any malformed line. Needs SDL's video
 // subsystem (its key names).

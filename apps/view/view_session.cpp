@@ -245,6 +245,8 @@ void ViewSession::handle_events() {
             if (!options_.size_given && SDL_GetRendererOutputSize(renderer_.get(), &w, &h) == 0 && w > 0 && h > 0 &&
                 (w != p_.settings.width || h != p_.settings.height))
                 resize_frame(w, h);
+        } else if (e.type == script_resize_event()) {
+            SDL_SetWindowSize(window_.get(), e.user.code, int(reinterpret_cast<intptr_t>(e.user.data1)));
         } else if (e.type == SDL_KEYDOWN) {
             handle_key(e.key);
         } else {

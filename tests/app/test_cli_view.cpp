@@ -83,6 +83,31 @@ TEST_CASE("cli view: the presented frame is render's, byte for byte; the HUD dra
           std::vector<float>(plain.rgb.begin() + below, plain.rgb.end()));
 }
 
+TEST_CASE("cli view: the frame follows a resized window; with --size it keeps its size, scaled to fit",
+          "[view][screenshot]") {
+    const std::string dir = scratch_dir("view-resize");
+    auto at = [&](const char* name) { return q(in_dir(dir, name)); };
+    const std::string resize = script(dir, "resize.txt", "frame 0 resize 128 80\n");
+    std::vector<Result> r = app_batch({
+        {"view --grid 16 --no-hud --frames 4 --script " + q(resize) + " --screenshot " + at("follow.png"), ""},
+        {"render --size 128x80 --grid 16 --out " + at("render.png"), ""},
+        {"view " + kFrame + " --no-hud --frames 4 --script " + q(resize) + " --screenshot " + at("fixed.png"), ""},
+    });
+    for (const Result& x : r) require_ok(x);
+    CHECK(field(r[0].out, "size") == "128x80");
+    require_same_image(in_dir(dir, "follow.png"), in_dir(dir, "render.png"));
+    CHECK(field(r[2].out, "size") == "96x64");
+    // 96x64 scaled by 1.25 to 120x80, centred in the 128x80 window: black bars 4 px wide.
+    const wc::ImageRGB fixed = wc::read_image_rgb(in_dir(dir, "fixed.png"));
+    REQUIRE(fixed.width == 128);
+    REQUIRE(fixed.height == 80);
+    for (int y = 0; y < 80; y += 7) {
+        CHECK(fixed.rgb[(size_t(y) * 128 + 0) * 3] == 0.0f);
+        CHECK(fixed.rgb[(size_t(y) * 128 + 127) * 3] == 0.0f);
+        CHECK(fixed.rgb[(size_t(y) * 128 + 64) * 3 + 2] > 0.0f);
+    }
+}
+
 TEST_CASE("cli view: scripted keys step, reset and play the time; mode and quality keys draw what render draws",
           "[view][script]") {
     const std::string dir = scratch_dir("view-script");
