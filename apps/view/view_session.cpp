@@ -76,7 +76,7 @@ struct Controls {
     bool playing = false, hud = true, help = false, cost = false, quit = false;
 };
 
-// Per-frame times of the loop, and their medians for the exit line.
+// The last frame's times (ms) and the smoothed rate, for the HUD.
 struct LoopTimes {
     double render = 0, srgb = 0, overlay = 0, upload = 0, copy = 0, present = 0, interval = 0, fps = 0;
 };
