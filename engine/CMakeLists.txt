@@ -22,7 +22,7 @@ set(WETCLOTH_ENGINE_SOURCES
   # reference: the ray-cast, double-precision yardstick
   reference/reference.cpp
   # profile: device files, the host, frame profiling, the budget model, heatmaps and the report
-  profile/device.cpp profile/host.cpp profile/profile.cpp profile/budget.cpp profile/heatmap.cpp profile/report.cpp)
+  profile/device.cpp profile/mca.cpp profile/host.cpp profile/profile.cpp profile/budget.cpp profile/heatmap.cpp profile/report.cpp)
 add_library(wetcloth_engine STATIC ${WETCLOTH_ENGINE_SOURCES})
 target_include_directories(wetcloth_engine PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(wetcloth_engine

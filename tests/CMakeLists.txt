@@ -25,7 +25,7 @@ set(WETCLOTH_ENGINE_TESTS
   engine/image/test_image_compare.cpp engine/image/test_image_io.cpp
   engine/probe/test_probe.cpp
   engine/reference/test_reference.cpp
-  engine/profile/test_profile.cpp
+  engine/profile/test_profile.cpp engine/profile/test_mca.cpp
   # hard cases across the stages: the malformed-scene corpus, extreme inputs, hostile frames
   engine/hard/test_hard_corpus.cpp engine/hard/test_hard_extremes.cpp engine/hard/test_hard_render.cpp)
 # The hard renders apply --set overrides as the CLI does (apps/wet_options.cpp).

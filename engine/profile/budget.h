@@ -1,10 +1,18 @@
 // The device budget model (Arm's method): a device has cores x clock cycles a second;
 // a frame of width x height at fps leaves budget = cores x clock / (width x height x fps) cycles
 // per pixel. The measured side renders the way the device would (its thread count, up to the
-// host's cores; SIMD no wider than the device's; its resolution) and converts host time into
-// device cycles: frame wall ms x threads x host GHz x 1e6 x core_factor. It is a model, not a
-// measurement on the device: core_factor is an estimate of how many device cycles one host
-// cycle's work takes.
+// host's cores; SIMD no wider than the device's; its resolution). Two models give the device's
+// cycles:
+//  - llvm-mca (a device whose core has rows in devices/mca/cycles.json): per stage, the frame's
+//    element counts x the cycles per element of the stage's kernels on the device's own core
+//    and SIMD width (engine/profile/mca.h), plus the memory term framebuffer_bytes / memory_gb_s
+//    (the frame's writes at the stated DRAM bandwidth, all cores waiting, no overlap); a stage
+//    with no kernel row, and the one-thread part of a stage, fall back to core_factor. The host
+//    validation's ratio range of each kernel (measured / llvm-mca at SSE4 and AVX2) bounds its
+//    part: the verdict is a range.
+//  - core_factor (every device; the only one without table rows): host wall ms x threads x
+//    host GHz x 1e6 x core_factor, core_factor an estimate of device cycles per host cycle.
+// Both are models, not measurements on the device.
 #pragma once
 
 #include "engine/profile/device.h"
@@ -22,8 +30,11 @@ double budget_cycles_per_pixel(const DeviceProfile& device, int width, int heigh
 
 struct StageBudget {
     std::string name;
-    double device_cycles_per_pixel = 0.0;
-    double budget_share = 0.0;  // of the device's per-pixel budget
+    double device_cycles_per_pixel = 0.0;      // by the device's cost source (mca where it has one)
+    double budget_share = 0.0;                 // of the device's per-pixel budget
+    double factor_cycles_per_pixel = 0.0;      // the core_factor model's figure
+    double mca_kernel_cycles_per_pixel = 0.0;  // the llvm-mca kernels' part (0 without mca)
+    std::string source;                        // "llvm-mca", "core_factor", "llvm-mca + core_factor"
 };
 
 struct DeviceVerdict {
@@ -42,11 +53,21 @@ struct DeviceVerdict {
     bool fits = false;
     std::string cut_first;  // the largest stage
     std::vector<StageBudget> stages;
+    // Where the cycles come from: "llvm-mca <core>" or "core_factor estimate".
+    std::string cost_source;
+    bool has_mca = false;
+    double factor_cycles_per_pixel = 0.0;  // the core_factor model's total, for every device
+    double memory_cycles_per_pixel = 0.0;  // the memory term (mca model), in the total
+    // The mca total with each kernel's cycles scaled by its host validation ratio range.
+    double low_cycles_per_pixel = 0.0, high_cycles_per_pixel = 0.0;
+    double ratio_low = 1.0, ratio_high = 1.0;  // the table's range over all kernels (for the text)
+    std::string verdict;  // "fits", "over budget", or "within the error bar" (the range spans the budget)
 };
 
-// The model applied to a run: device cycles = wall ms x threads x host_ghz x 1e6 x core_factor
-// for the parallel work; a serial part (bin merge, sRGB conversion, frame set-up) holds every
-// device core for its time, so it counts wall ms x device cores instead.
+// The models applied to a run. core_factor: device cycles = wall ms x threads x host_ghz x 1e6 x
+// core_factor for the parallel work; a serial part (bin merge, sRGB conversion, frame set-up)
+// holds every device core for its time, so it counts wall ms x device cores instead. llvm-mca
+// (device.mca set): as the header says; cycles_per_pixel, fits and cut_first then follow it.
 DeviceVerdict judge_device(const DeviceProfile& device, const ProfileResult& run, double host_ghz, int host_cores);
 
 }  // namespace wc

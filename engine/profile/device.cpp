@@ -21,14 +21,33 @@ namespace {
 
 // Every field a device file may have; any other is refused (a typo must not pass as a default).
 void refuse_unknown_fields(const nlohmann::json& j, const std::string& file) {
-    static const char* const known[] = {"name",   "cores", "clock_ghz",   "simd_bits", "width",
-                                        "height", "fps",   "core_factor", "source",    "notes"};
+    static const char* const known[] = {"name",   "cores",     "clock_ghz",   "simd_bits", "width",
+                                        "height", "fps",       "core_factor", "source",    "notes",
+                                        "core",   "mca_table", "memory_gb_s"};
     for (auto it = j.begin(); it != j.end(); ++it)
         if (std::find_if(std::begin(known), std::end(known), [&](const char* k) { return it.key() == k; }) ==
             std::end(known))
             field_fail(file, it.key(),
                        "unknown field (known: name, cores, clock_ghz, simd_bits, width, height, fps, "
-                       "core_factor, source, notes)");
+                       "core_factor, source, notes, core, mca_table, memory_gb_s)");
+}
+
+// core, mca_table and memory_gb_s; the table is read when both of the first two are given.
+void parse_mca_fields(const nlohmann::json& j, DeviceProfile& d) {
+    const std::string& file = d.file;
+    for (const char* f : {"core", "mca_table"}) {
+        auto it = j.find(f);
+        if (it == j.end()) continue;
+        if (!it->is_string() || it->get<std::string>().empty()) field_fail(file, f, "expected a non-empty string");
+        (f[0] == 'c' ? d.core : d.mca_table) = it->get<std::string>();
+    }
+    if (j.contains("memory_gb_s")) d.memory_gb_s = positive_real_field(j, file, "memory_gb_s", 10000.0);
+    if (d.core.empty() != d.mca_table.empty())
+        field_fail(file, d.core.empty() ? "mca_table" : "core", "needs the other one too (core and mca_table)");
+    if (d.core.empty()) return;
+    d.mca_table = (fs::path(file).parent_path() / d.mca_table).lexically_normal().string();
+    McaCosts costs;
+    if (load_mca_costs(d.mca_table, d.core, d.simd_bits, costs)) d.mca = costs;
 }
 
 }  // namespace
@@ -66,6 +85,7 @@ DeviceProfile parse_device_profile(const std::string& text, const std::string& f
         if (!d.source.empty()) d.source += ' ';
         d.source += it->get<std::string>();
     }
+    parse_mca_fields(j, d);
     return d;
 }
 

@@ -98,6 +98,7 @@ ProfileResult profile_scene(const Scene& scene, const ProfileRequest& request) {
     r.height = settings.height;
     r.threads = settings.threads > 0 ? settings.threads : host_core_count();
     r.frames = request.frames;
+    r.static_per_vertex = settings.static_per_vertex;
     r.simd_target = target.name;
     r.simd_bits = target.vector_bits;
     r.profile = frame.profile;

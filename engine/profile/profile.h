@@ -49,11 +49,12 @@ struct ProfileResult {
     // The median frame (by total_ms + srgb_ms; the lower middle one for an even count): its
     // stages, which add up to its time.
     std::vector<StageCost> stages;
-    double frame_ms = 0.0;     // its total_ms + srgb_ms
-    double total_ms = 0.0;     // its pipeline total_ms
-    double srgb_ms = 0.0;      // its sRGB conversion
-    bool shade_split = false;  // the pipeline filled FrameProfile's shading parts
-    FrameProfile profile;      // the last frame's blocks, time_ns the per-block median
+    double frame_ms = 0.0;           // its total_ms + srgb_ms
+    double total_ms = 0.0;           // its pipeline total_ms
+    double srgb_ms = 0.0;            // its sRGB conversion
+    bool shade_split = false;        // the pipeline filled FrameProfile's shading parts
+    bool static_per_vertex = false;  // the static term came from the vertices (one 3D sample a pixel)
+    FrameProfile profile;            // the last frame's blocks, time_ns the per-block median
 };
 
 // Renders request.frames profiled frames (after the warm-up) and keeps the median one. Throws wc::Error

@@ -7,6 +7,8 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <cctype>
+#include <cmath>
 #include <cstdarg>
 #include <cstdio>
 #include <iterator>
@@ -62,10 +64,14 @@ double per_shaded_ns(const ProfileResult& r, double ms) {
 }
 
 const char* kModelStatement =
-    "a model, not a measurement on the device: device cycles = host wall ms x threads x host GHz x 1e6 x "
-    "core_factor (a one-thread part: x the device's cores, which wait for it); budget = cores x clock / (width x "
-    "height x fps); it assumes the parallel work spreads evenly over the device's cores and that core_factor "
-    "captures the per-clock speed difference at equal SIMD width";
+    "a model, not a measurement on the device: budget = cores x clock / (width x height x fps). cost_source "
+    "\"llvm-mca <core>\": per stage, the frame's element counts x llvm-mca-14's cycles per element of the stage's "
+    "kernels on that core at the device's SIMD width (devices/mca/cycles.json, perf/mca.py), plus the memory term "
+    "framebuffer_bytes / memory_gb_s (every core waiting); stages without a kernel row and one-thread parts by "
+    "core_factor; the range scales each kernel's cycles by its host validation ratios (measured / llvm-mca). "
+    "cost_source \"core_factor estimate\" (and the factor column of every device): host wall ms x threads x host "
+    "GHz x 1e6 x core_factor (a one-thread part: x the device's cores, which wait for it). Both assume the "
+    "parallel work spreads evenly over the device's cores";
 
 // report.json's "run": the frame, its stages and its counters.
 ojson run_json(const ProfileResult& r, const HostInfo& host, const std::string& heatmap_field) {
@@ -124,12 +130,32 @@ ojson device_json(const DeviceVerdict& v) {
     d["device_frame_ms"] = v.device_frame_ms;
     d["budget_frame_ms"] = v.budget_frame_ms;
     d["fits"] = v.fits;
-    d["verdict"] = v.fits ? "fits" : "over budget";
+    d["verdict"] = v.verdict;
     d["cut_first"] = v.cut_first;
+    d["cost_source"] = v.cost_source;
+    d["core_factor_cycles_per_px"] = v.factor_cycles_per_pixel;
+    d["core_factor_budget_share"] = v.factor_cycles_per_pixel / v.budget_cycles_per_pixel;
+    if (v.has_mca) {
+        const McaCosts& m = *v.device.mca;
+        d["mca"] = {{"core", m.core},
+                    {"build", m.build},
+                    {"table", m.table_file},
+                    {"memory_gb_s", v.device.memory_gb_s},
+                    {"memory_cycles_per_px", v.memory_cycles_per_pixel},
+                    {"ratio_low", v.ratio_low},
+                    {"ratio_high", v.ratio_high},
+                    {"low_cycles_per_px", v.low_cycles_per_pixel},
+                    {"high_cycles_per_px", v.high_cycles_per_pixel},
+                    {"low_budget_share", v.low_cycles_per_pixel / v.budget_cycles_per_pixel},
+                    {"high_budget_share", v.high_cycles_per_pixel / v.budget_cycles_per_pixel}};
+    }
     ojson st = ojson::array();
     for (const StageBudget& s : v.stages)
-        st.push_back(
-            {{"name", s.name}, {"cycles_per_px", s.device_cycles_per_pixel}, {"budget_share", s.budget_share}});
+        st.push_back({{"name", s.name},
+                      {"cycles_per_px", s.device_cycles_per_pixel},
+                      {"budget_share", s.budget_share},
+                      {"source", s.source},
+                      {"core_factor_cycles_per_px", s.factor_cycles_per_pixel}});
     d["stages"] = st;
     return d;
 }
@@ -181,7 +207,17 @@ std::string format_counters(const FrameCounters& counters) {
     return s;
 }
 
-// One device's block: the device, how it ran, its budget, the stages against it, the verdict.
+// The verdict line of one model: its share of the budget, headroom or overrun, the frame.
+std::string format_verdict_line(const char* label, const char* verdict, double cycles, const DeviceVerdict& v) {
+    const double share = 100.0 * cycles / v.budget_cycles_per_pixel;
+    const double headroom = v.budget_cycles_per_pixel - cycles;
+    const double frame_ms = v.device_frame_ms * cycles / std::max(v.cycles_per_pixel, 1e-30);
+    return fmt("  %s: %s, %.0f%% of the budget, %s %.1f cycles/px (model frame %.1f ms of %.1f ms)\n", label, verdict,
+               share, headroom >= 0 ? "headroom" : "overrun", std::fabs(headroom), frame_ms, v.budget_frame_ms);
+}
+
+// One device's block: the device, how it ran, its budget, the stages against it (llvm-mca and
+// core_factor side by side where the device has both), the verdict.
 std::string format_device(const DeviceVerdict& v) {
     const DeviceProfile& d = v.device;
     std::string s;
@@ -190,24 +226,47 @@ std::string format_device(const DeviceVerdict& v) {
              v.width, v.height, d.fps, d.core_factor);
     s += fmt("  ran as: %d thread%s, SIMD %s (%d-bit), %dx%d\n", v.threads_used, v.threads_used == 1 ? "" : "s",
              v.simd_target.c_str(), v.simd_bits, v.width, v.height);
+    s += "  cost source: " + v.cost_source;
+    if (v.has_mca)
+        s += fmt(" (%s build, %s; memory term at %g GB/s)", d.mca->build.c_str(), d.mca->table_file.c_str(),
+                 d.memory_gb_s);
+    s += "\n";
     if (v.host_has_fewer_cores)
         s += fmt("  note: the host has %d cores, fewer than the device's %d: ran %d threads and assumed the work "
                  "spreads evenly over all %d\n",
                  v.host_cores, d.cores, v.threads_used, d.cores);
     s += fmt("  budget: %.1f cycles/px (%d x %.2f GHz / (%dx%d x %g fps)) = %.1f ms a frame\n",
              v.budget_cycles_per_pixel, d.cores, d.clock_ghz, v.width, v.height, d.fps, v.budget_frame_ms);
-    s += fmt("    %-16s %12s %10s\n", "stage", "cycles/px", "of budget");
-    for (const StageBudget& b : v.stages)
-        s += fmt("    %-16s %12.1f %9.1f%%\n", b.name.c_str(), b.device_cycles_per_pixel, 100.0 * b.budget_share);
-    const double share = 100.0 * v.cycles_per_pixel / v.budget_cycles_per_pixel;
-    s += fmt("    %-16s %12.1f %9.1f%%\n", "total", v.cycles_per_pixel, share);
-    if (v.fits)
-        s += fmt("  verdict: FITS, %.0f%% of the budget, headroom %.1f cycles/px (model frame %.1f ms of %.1f ms)\n",
-                 share, v.headroom_cycles_per_pixel, v.device_frame_ms, v.budget_frame_ms);
-    else
-        s += fmt("  verdict: OVER BUDGET, %.0f%% of the budget, overrun %.1f cycles/px (model frame %.1f ms of "
-                 "%.1f ms)\n",
-                 share, -v.headroom_cycles_per_pixel, v.device_frame_ms, v.budget_frame_ms);
+    if (v.has_mca) {
+        s += fmt("    %-16s %12s %10s %-23s %14s %10s\n", "stage", "mca cyc/px", "of budget", "source", "factor cyc/px",
+                 "of budget");
+        for (const StageBudget& b : v.stages)
+            s += fmt("    %-16s %12.1f %9.1f%% %-23s %14.1f %9.1f%%\n", b.name.c_str(), b.device_cycles_per_pixel,
+                     100.0 * b.budget_share, b.source.c_str(), b.factor_cycles_per_pixel,
+                     100.0 * b.factor_cycles_per_pixel / v.budget_cycles_per_pixel);
+        s += fmt("    %-16s %12.1f %9.1f%% %-23s\n", "memory term", v.memory_cycles_per_pixel,
+                 100.0 * v.memory_cycles_per_pixel / v.budget_cycles_per_pixel, "framebuffer / memory_gb_s");
+        s += fmt("    %-16s %12.1f %9.1f%% %-23s %14.1f %9.1f%%\n", "total", v.cycles_per_pixel,
+                 100.0 * v.cycles_per_pixel / v.budget_cycles_per_pixel, "", v.factor_cycles_per_pixel,
+                 100.0 * v.factor_cycles_per_pixel / v.budget_cycles_per_pixel);
+        std::string verdict = v.verdict;
+        std::transform(verdict.begin(), verdict.end(), verdict.begin(), [](char c) { return char(std::toupper(c)); });
+        s += fmt("  verdict (llvm-mca %s): %s, %.0f%% of the budget, range %.0f%%-%.0f%% (each kernel x its host "
+                 "validation ratio, x%.2f-x%.2f over all)\n",
+                 d.mca->core.c_str(), verdict.c_str(), 100.0 * v.cycles_per_pixel / v.budget_cycles_per_pixel,
+                 100.0 * v.low_cycles_per_pixel / v.budget_cycles_per_pixel,
+                 100.0 * v.high_cycles_per_pixel / v.budget_cycles_per_pixel, v.ratio_low, v.ratio_high);
+        const bool factor_fits = v.factor_cycles_per_pixel <= v.budget_cycles_per_pixel;
+        s += format_verdict_line("core_factor estimate", factor_fits ? "fits" : "over budget",
+                                 v.factor_cycles_per_pixel, v);
+    } else {
+        s += fmt("    %-16s %12s %10s\n", "stage", "cycles/px", "of budget");
+        for (const StageBudget& b : v.stages)
+            s += fmt("    %-16s %12.1f %9.1f%%\n", b.name.c_str(), b.device_cycles_per_pixel, 100.0 * b.budget_share);
+        s += fmt("    %-16s %12.1f %9.1f%%\n", "total", v.cycles_per_pixel,
+                 100.0 * v.cycles_per_pixel / v.budget_cycles_per_pixel);
+        s += format_verdict_line("verdict", v.fits ? "FITS" : "OVER BUDGET", v.cycles_per_pixel, v);
+    }
     s += fmt("  cut first: %s (the largest stage)\n", v.cut_first.c_str());
     return s;
 }
