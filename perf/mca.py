@@ -461,9 +461,8 @@ def main():
     args = ap.parse_args()
     work = args.keep or tempfile.mkdtemp(prefix="wetcloth-mca-")
     os.makedirs(work, exist_ok=True)
-    table = {"tool": "perf/mca.py", "method": __doc__.split("\n\n")[1].replace("\n", " "),
-             "llvm_mca": tool_version(MCA),
-             "builds": {}, "kernels": [], "cores": {}}
+    method = " ".join(" ".join(p.split()) for p in __doc__.split("\n\n")[1:5])
+    table = {"tool": "perf/mca.py", "method": method, "llvm_mca": tool_version(MCA), "builds": {}, "kernels": []}
     asm_cache = {}
     for build, b in BUILDS.items():
         table["builds"][build] = {"compiler": tool_version(b["cxx"]),
