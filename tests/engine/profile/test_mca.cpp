@@ -8,6 +8,7 @@
 #include "engine/profile/mca.h"
 #include "engine/profile/profile.h"
 #include "engine/profile/report.h"
+#include "tests/support.h"
 
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
@@ -15,6 +16,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <string>
 #include <utility>
 #include <vector>
@@ -219,4 +221,33 @@ TEST_CASE("mca: report.json says each device's cost source, the text shows both 
     CHECK(text.find(range) != std::string::npos);
     // The fallback device keeps the one-model block.
     CHECK(text.find("cost source: core_factor estimate") != std::string::npos);
+}
+
+TEST_CASE("mca: wetcloth profile judges a modelled and an unmodelled device as the files say", "[profile][mca]") {
+    const std::string out = wc::test::temp_dir("mca-profile");
+    std::string text;
+    const int code = wc::test::run_app("profile --size 96x64 --grid 12 --frames 1 --threads 1 --out '" + out +
+                                           "' --device '" + repo_path("tests/data/devices/a53-mca.json") +
+                                           "' --device '" + repo_path("tests/data/devices/unmodelled-core.json") + "'",
+                                       &text);
+    INFO(text);
+    REQUIRE(code == 0);
+    CHECK(text.find("cost source: llvm-mca cortex-a53 (neon build") != std::string::npos);
+    CHECK(text.find("cost source: core_factor estimate") != std::string::npos);
+    CHECK(text.find("verdict (llvm-mca cortex-a53): ") != std::string::npos);
+    std::ifstream in(out + "/report.json");
+    const nlohmann::json j = nlohmann::json::parse(in);
+    REQUIRE(j["devices"].size() == 2);
+    CHECK(j["devices"][0]["cost_source"] == "llvm-mca cortex-a53");
+    CHECK(j["devices"][1]["cost_source"] == "core_factor estimate");
+    // The modelled device's mask noise is the table's noise2 cycles x the frame's 2D samples.
+    wc::McaCosts t;
+    REQUIRE(wc::load_mca_costs(table_path(), "cortex-a53", 128, t));
+    const nlohmann::json& c = j["run"]["counters"];
+    const double noise2 = c["noise_evaluations"].get<double>() - 2.0 * c["wet_material_pixels"].get<double>();
+    REQUIRE(noise2 > 0.0);
+    for (const auto& s : j["devices"][0]["stages"])
+        if (s["name"] == "mask noise")
+            CHECK(s["cycles_per_px"].get<double>() ==
+                  Approx(noise2 * kernel(t, "noise2").cycles_per_element / (96.0 * 64.0)));
 }
