@@ -257,6 +257,8 @@ int run_render(const RenderOptions& o) {
     attach_probes(p, renderer);
     for (const BakedProbe& probe : p.probes) std::printf("%s\n", probe_line(probe).c_str());
     Frame frame;
+    // The float framebuffer only when the linear image is asked for; else the tiles write 8-bit.
+    p.settings.output = o.linear_out.empty() ? FrameOutput::Srgb8 : FrameOutput::Linear;
     auto start = std::chrono::steady_clock::now();
     renderer.render(p.settings, frame);
     double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
@@ -294,6 +296,7 @@ int run_animate(const AnimateOptions& o) {
     Frame frame;
     bool tty = ::isatty(STDERR_FILENO);
     int count = last - first + 1;
+    p.settings.output = FrameOutput::Srgb8;  // PNG frames: the tiles write the 8-bit image
     for (int i = first; i <= last; ++i) {
         double t = o.frames == 1 ? o.from : o.from + (o.to - o.from) * double(i) / double(o.frames - 1);
         p.settings.time = t;
@@ -333,8 +336,10 @@ int run_bench(const BenchOptions& o) {
     Renderer renderer(p.scene);
     attach_probes(p, renderer);
     Frame frame;
+    // A frame ends in its finished 8-bit sRGB image, as the peer's ends in its RGBA8 target.
+    p.settings.output = FrameOutput::Srgb8;
     for (int i = 0; i < o.warmup; ++i) renderer.render(p.settings, frame);
-    // A frame is timed as the peer times it: from its start to the finished framebuffer
+    // A frame is timed as the peer times it: from its start to the finished 8-bit framebuffer
     // (scene loading and file output excluded).
     std::vector<double> ms;
     std::vector<FrameTimings> stages;
@@ -350,7 +355,7 @@ int run_bench(const BenchOptions& o) {
                                       : 0.5 * (sorted[sorted.size() / 2 - 1] + sorted[sorted.size() / 2]);
     const FrameCounters& c = frame.counters;
     std::printf("median_ms=%.3f min_ms=%.3f frames=%d threads=%d size=%dx%d mode=%s kernels=%s triangles=%llu "
-                "shaded_px=%llu ns_per_shaded_px=%.2f\n",
+                "shaded_px=%llu ns_per_shaded_px=%.2f frame_ends=srgb8\n",
                 median, sorted.front(), o.frames, p.settings.threads, p.settings.width, p.settings.height,
                 shading_mode_name(p.settings.mode), kernel_path_name(p.settings.kernels),
                 (unsigned long long)c.triangles_in, (unsigned long long)c.shaded_pixels,

@@ -35,11 +35,12 @@ inline int srgb8_of(float linear) { return int(std::lrint(srgb_encode(linear) * 
 // narrowest, near linear 0.0031, is about 25 buckets wide), so one step per bucket suffices;
 // the steps themselves are found by bisection over bit patterns of the monotonic curve.
 struct Srgb8Table {
-    static constexpr int kShift = 15;
+    static constexpr int kShift = kSrgb8BucketShift;
     static constexpr uint32_t kOne = 0x3f800000u;  // bits of 1.0f
     static constexpr uint32_t kBuckets = kOne >> kShift;
     std::vector<uint8_t> value;
-    std::vector<float> step;  // the bucket's step (value + 1 from there on), or +inf
+    std::vector<float> step;    // the bucket's step (value + 1 from there on), or +inf
+    std::vector<int32_t> word;  // srgb8_bucket_words: value << 16 | the step's low bits
     Srgb8Table() : value(kBuckets), step(kBuckets, std::numeric_limits<float>::infinity()) {
         uint32_t steps[255];  // steps[k]: first bit pattern whose value exceeds k
         for (int k = 0; k < 255; ++k) {
@@ -60,6 +61,16 @@ struct Srgb8Table {
             value[b] = uint8_t(k);
             if (k < 255 && steps[k] < end) step[b] = from_bits(steps[k]);
         }
+        word.resize(kBuckets);
+        for (uint32_t b = 0; b < kBuckets; ++b) {
+            uint32_t low = 1u << kShift;  // no step: never reached by a bucket's low bits
+            if (step[b] != std::numeric_limits<float>::infinity()) {
+                uint32_t bits;
+                std::memcpy(&bits, &step[b], sizeof bits);
+                low = bits & ((1u << kShift) - 1);
+            }
+            word[b] = int32_t((uint32_t(value[b]) << 16) | low);
+        }
     }
     static float from_bits(uint32_t bits) {
         float x;
@@ -68,10 +79,17 @@ struct Srgb8Table {
     }
 };
 
+const Srgb8Table& srgb8_table() {
+    static const Srgb8Table table;
+    return table;
+}
+
 }  // namespace
 
+const int32_t* srgb8_bucket_words() { return srgb8_table().word.data(); }
+
 void srgb8_encode_batch(const float* in, float scale, unsigned char* out, size_t n) {
-    static const Srgb8Table table;
+    const Srgb8Table& table = srgb8_table();
     const uint8_t* value = table.value.data();
     const float* step = table.step.data();
     for (size_t i = 0; i < n; ++i) {

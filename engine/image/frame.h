@@ -27,7 +27,7 @@ struct FrameCounters {
     uint64_t probe_pixels = 0;            // shaded pixels that sampled a probe (probe mode)
     uint64_t noise_evaluations = 0;       // 3D Perlin evaluations: (O + 2) per wet-material pixel
     uint64_t texel_fetches = 0;           // texels read: 4 per bilinear sample, 8 per trilinear
-    uint64_t framebuffer_bytes = 0;       // bytes written to the linear float RGB framebuffer
+    uint64_t framebuffer_bytes = 0;       // bytes written to the framebuffer: 12 a pixel linear, 3 sRGB8
 
     bool operator==(const FrameCounters&) const = default;
     // Sums another part's counters into these (chunks of the front end, threads of the tile
@@ -83,11 +83,14 @@ struct FrameProfile {
     double texture_ms = 0, mask_noise_ms = 0, threshold_noise_ms = 0, brdf_ms = 0, probe_ms = 0;
 };
 
-// A rendered frame: linear radiance (before exposure), RGB interleaved, rows top to bottom.
+// A rendered frame: linear radiance (before exposure), RGB interleaved, rows top to bottom; or,
+// for an 8-bit output (FrameOutput::Srgb8), only its 8-bit sRGB bytes (exposure applied), the
+// same rows, and rgb empty.
 struct Frame {
     int width = 0, height = 0;
     float exposure = 1.0f;
     std::vector<float> rgb;
+    std::vector<uint8_t> srgb8;
     FrameCounters counters;
     FrameTimings timings;
     FrameProfile profile;  // filled when RenderSettings::profile

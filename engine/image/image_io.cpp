@@ -59,6 +59,8 @@ void StagedImage::write_srgb(const Frame& frame) {
 }
 
 void StagedImage::write_linear(const Frame& frame) {
+    if (frame.rgb.empty() && !frame.srgb8.empty())
+        fail(path_ + ": the frame was rendered for an 8-bit output and has no linear framebuffer");
     std::vector<float> linear(frame.rgb.size());
     for (size_t i = 0; i < linear.size(); ++i) linear[i] = frame.rgb[i] * frame.exposure;
     written_ = true;
@@ -73,6 +75,8 @@ void StagedImage::commit() {
 }
 
 std::vector<unsigned char> frame_to_srgb8(const Frame& frame) {
+    // An 8-bit frame (FrameOutput::Srgb8) already holds these bytes, encoded by its tiles.
+    if (frame.rgb.empty() && !frame.srgb8.empty()) return frame.srgb8;
     std::vector<unsigned char> bytes(frame.rgb.size());
     // Exact table search per value (no pow), in row chunks over the cores: the resolve stage of
     // a frame was a third of its time with one pow per channel on one thread.

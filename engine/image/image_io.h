@@ -9,7 +9,8 @@
 
 namespace wc {
 
-// 8-bit sRGB of the frame's linear radiance x exposure (clamped, exact sRGB curve, rounded).
+// 8-bit sRGB of the frame's linear radiance x exposure (clamped, exact sRGB curve, rounded); a
+// frame rendered for an 8-bit output gives its own bytes (Frame::srgb8), which are the same.
 std::vector<unsigned char> frame_to_srgb8(const Frame& frame);
 
 // Throws wc::Error("<path>: ...") unless an image can be written there: OpenImageIO has a

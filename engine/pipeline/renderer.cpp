@@ -119,7 +119,15 @@ void Renderer::Impl::begin_frame(Frame& frame) {
     frame.width = settings.width;
     frame.height = settings.height;
     frame.exposure = scene.exposure;
-    frame.rgb.resize(size_t(settings.width) * settings.height * 3);
+    const size_t values = size_t(settings.width) * settings.height * 3;
+    // Only the output asked for exists: an 8-bit frame has no float framebuffer.
+    if (settings.output == FrameOutput::Srgb8) {
+        std::vector<float>().swap(frame.rgb);
+        frame.srgb8.resize(values);
+    } else {
+        std::vector<uint8_t>().swap(frame.srgb8);
+        frame.rgb.resize(values);
+    }
     prepare_frame();
     for (TileScratch& s : scratch) {
         s.counters = FrameCounters{};
@@ -186,6 +194,12 @@ void Renderer::render(const RenderSettings& settings, Frame& frame) {
     im.arena->execute([&] { im.run_stages(frame); });
     im.sum_frame(frame);
     frame.timings.total_ms = ms_since(frame_start);
+}
+
+const std::vector<uint8_t>& Renderer::render_srgb8(RenderSettings settings, Frame& frame) {
+    settings.output = FrameOutput::Srgb8;
+    render(settings, frame);
+    return frame.srgb8;
 }
 
 }  // namespace wc

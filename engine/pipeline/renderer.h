@@ -24,6 +24,9 @@ public:
     Renderer& operator=(const Renderer&) = delete;
 
     void render(const RenderSettings& settings, Frame& frame);
+    // The frame as its finished 8-bit sRGB image (RGB, rows top to bottom, exposure applied;
+    // settings.output is taken as FrameOutput::Srgb8): frame.srgb8, for a screen or a PNG.
+    const std::vector<uint8_t>& render_srgb8(RenderSettings settings, Frame& frame);
 
     // Probe mode: the probes wet instances sample (kept by pointer: they must outlive the
     // renderer's use) and, per Scene::instances entry, its probe's index or -1 (no probe: the

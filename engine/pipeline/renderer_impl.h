@@ -185,6 +185,9 @@ struct Renderer::Impl {
                                      uint32_t count, GatherCounts& gc, Frame& frame);
         void (*resolve_tile)(const TileRegion& tile, const uint32_t* ids, const float* r, const float* g,
                              const float* b, const float background[3], float* frame_rgb, int frame_width);
+        void (*resolve_tile_srgb8)(const TileRegion& tile, const uint32_t* ids, const float* r, const float* g,
+                                   const float* b, const float background[3], float scale, uint8_t* frame_srgb8,
+                                   int frame_width);
     };
     static const TileKernels& tile_kernels(KernelPath path);  // tile_stage.cpp
 

@@ -24,6 +24,11 @@ enum class KernelPath { Simd, Reference };
 const char* kernel_path_name(KernelPath path);
 bool parse_kernel_path(const std::string& text, KernelPath& path);
 
+// What a frame ends in: the linear float framebuffer (Frame::rgb: EXR, image comparison, the
+// reference's metrics), or the finished 8-bit sRGB image (Frame::srgb8: PNG, the screen), which
+// each tile's resolve encodes directly, with no float framebuffer and no second pass.
+enum class FrameOutput { Linear, Srgb8 };
+
 struct RenderSettings {
     int width = 1280;
     int height = 720;
@@ -31,6 +36,7 @@ struct RenderSettings {
     double time = 0.3;  // wet animation time t (spec 2.2)
     ShadingMode mode = ShadingMode::Analytic;
     KernelPath kernels = KernelPath::Simd;
+    FrameOutput output = FrameOutput::Linear;
     // Collect Frame::profile (per-block costs, the shading stage split into texture, mask
     // noise, threshold noise, BRDF and probe). Times the mask kernels apart from the BRDF, so
     // a profiled frame runs unfused kernels: slightly slower, same image.

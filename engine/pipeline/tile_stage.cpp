@@ -119,18 +119,25 @@ void Renderer::Impl::gather_visible(TileScratch& s, const TileRegion& region, co
 void Renderer::Impl::resolve_tile(TileScratch& s, const TileRegion& region, Frame& frame) {
     const auto start = Clock::now();
     const float background[3] = {lighting.ambient_radiance.r, lighting.ambient_radiance.g, lighting.ambient_radiance.b};
-    tile->resolve_tile(region, s.ids, s.color_r, s.color_g, s.color_b, background, frame.rgb.data(), settings.width);
-    s.counters.framebuffer_bytes += uint64_t(region.width) * region.height * 3 * sizeof(float);
+    if (settings.output == FrameOutput::Srgb8) {
+        tile->resolve_tile_srgb8(region, s.ids, s.color_r, s.color_g, s.color_b, background, frame.exposure,
+                                 frame.srgb8.data(), settings.width);
+        s.counters.framebuffer_bytes += uint64_t(region.width) * region.height * 3;
+    } else {
+        tile->resolve_tile(region, s.ids, s.color_r, s.color_g, s.color_b, background, frame.rgb.data(),
+                           settings.width);
+        s.counters.framebuffer_bytes += uint64_t(region.width) * region.height * 3 * sizeof(float);
+    }
     const double resolve_ms = ms_since(start);
     s.write_ms += resolve_ms;
     if (settings.profile) spread_over_tile(region, resolve_ms, frame);
 }
 
 const Renderer::Impl::TileKernels& Renderer::Impl::tile_kernels(KernelPath path) {
-    static const TileKernels simd{raster_triangles_simd, &Impl::gather_visible<gather_triangle_simd>,
-                                  resolve_tile_simd};
+    static const TileKernels simd{raster_triangles_simd, &Impl::gather_visible<gather_triangle_simd>, resolve_tile_simd,
+                                  resolve_tile_srgb8_simd};
     static const TileKernels reference{raster_triangles_reference, &Impl::gather_visible<gather_triangle_reference>,
-                                       resolve_tile_reference};
+                                       resolve_tile_reference, resolve_tile_srgb8_reference};
     return path == KernelPath::Simd ? simd : reference;
 }
 

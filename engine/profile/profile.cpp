@@ -53,7 +53,8 @@ std::vector<StageCost> frame_stages(const Frame& frame, double srgb_ms) {
     }
     double resolve = t.write_thread_ms * scale + srgb_ms;
     if (thread_sum <= 0.0) resolve += t.tiles_ms;  // nothing timed inside the tiles: background fill only
-    s.push_back({"resolve+output", "tiles' framebuffer writes + 8-bit sRGB conversion (one thread)", resolve, srgb_ms});
+    s.push_back({"resolve+output", "tiles' resolve, encoding 8-bit sRGB (+ a conversion pass for a linear frame)",
+                 resolve, srgb_ms});
     const double other = t.total_ms - (t.vertex_ms + t.setup_bin_ms + t.merge_ms + t.tiles_ms);
     s.push_back({"other", "frame set-up, counter sums (total_ms - timed stages), one thread", other, other});
     return s;
@@ -64,6 +65,7 @@ ProfileResult profile_scene(const Scene& scene, const ProfileRequest& request) {
     if (request.warmup < 0) fail("profile: warm-up frames must be >= 0");
     RenderSettings settings = request.settings;
     settings.profile = true;
+    settings.output = FrameOutput::Srgb8;  // the frame ends in its 8-bit image, encoded by the tiles
     validate_settings(settings);
     std::optional<ScopedSimdTarget> scope;
     SimdTarget target = active_simd_target();
@@ -81,10 +83,8 @@ ProfileResult profile_scene(const Scene& scene, const ProfileRequest& request) {
     ProfileResult r;
     for (int i = 0; i < request.frames; ++i) {
         renderer.render(settings, frame);
-        auto start = std::chrono::steady_clock::now();
-        std::vector<unsigned char> bytes = frame_to_srgb8(frame);
-        double srgb = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-        (void)bytes;
+        // The 8-bit encoding is inside the tiles' resolve (their write time): no pass after.
+        const double srgb = 0.0;
         stages.push_back(frame_stages(frame, srgb));
         total_ms.push_back(frame.timings.total_ms);
         srgb_ms.push_back(srgb);

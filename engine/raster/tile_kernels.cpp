@@ -375,6 +375,60 @@ void ResolveTile(const TileRegion& tile, const uint32_t* ids, const float* r, co
     }
 }
 
+// 8-bit sRGB of x, the lanes of srgb8_encode_batch: one gather per lane from the bucket words
+// (material/colour.h), whose step is compared on the low bits of x's pattern.
+template <class DF>
+HWY_INLINE hn::Vec<hn::RebindToSigned<DF>> EncodeSrgb8(DF df, hn::Vec<DF> x, const int32_t* words) {
+    const hn::RebindToSigned<DF> di;
+    const auto bits = hn::BitCast(di, x);
+    const auto inside = hn::RebindMask(di, hn::And(hn::Gt(x, hn::Zero(df)), hn::Lt(x, hn::Set(df, 1.0f))));
+    const auto word = hn::GatherIndex(di, words, hn::IfThenElseZero(inside, hn::ShiftRight<kSrgb8BucketShift>(bits)));
+    const auto low_mask = hn::Set(di, (int32_t(1) << kSrgb8BucketShift) - 1);
+    // low >= step's low bits, as Gt against one less (Highway 1.0 has no integer Ge).
+    const auto stepped = hn::Gt(hn::And(bits, low_mask), hn::Sub(hn::And(word, hn::Set(di, 0xffff)), hn::Set(di, 1)));
+    const auto value = hn::Add(hn::ShiftRight<16>(word), hn::IfThenElseZero(stepped, hn::Set(di, 1)));
+    const auto saturated = hn::IfThenElseZero(hn::RebindMask(di, hn::Ge(x, hn::Set(df, 1.0f))), hn::Set(di, 255));
+    return hn::IfThenElse(inside, value, saturated);
+}
+
+// One vector of a tile row resolved (ResolveRowVector's blend), scaled and encoded, interleaved
+// into the RGB8 row at `out`.
+template <class DF>
+HWY_INLINE void ResolveRowVectorSrgb8(DF df, const uint32_t* ids, const float* r, const float* g, const float* b, int p,
+                                      const float background[3], float scale, const int32_t* words, uint8_t* out) {
+    const hn::RebindToSigned<DF> di;
+    const hn::Rebind<uint8_t, DF> d8;
+    const auto drawn_ids = LoadTileRow(di, reinterpret_cast<const int32_t*>(ids), p);
+    const auto empty = hn::RebindMask(df, hn::Eq(drawn_ids, hn::Set(di, int32_t(kNoTriangle))));
+    const auto s = hn::Set(df, scale);
+    const auto cr = hn::Mul(hn::IfThenElse(empty, hn::Set(df, background[0]), LoadTileRow(df, r, p)), s);
+    const auto cg = hn::Mul(hn::IfThenElse(empty, hn::Set(df, background[1]), LoadTileRow(df, g, p)), s);
+    const auto cb = hn::Mul(hn::IfThenElse(empty, hn::Set(df, background[2]), LoadTileRow(df, b, p)), s);
+    hn::StoreInterleaved3(hn::DemoteTo(d8, EncodeSrgb8(df, cr, words)), hn::DemoteTo(d8, EncodeSrgb8(df, cg, words)),
+                          hn::DemoteTo(d8, EncodeSrgb8(df, cb, words)), d8, out);
+}
+
+// ResolveTile's row walk with the 8-bit encoding.
+void ResolveTileSrgb8(const TileRegion& tile, const uint32_t* ids, const float* r, const float* g, const float* b,
+                      const float background[3], float scale, uint8_t* frame_srgb8, int frame_width) {
+    const hn::CappedTag<float, 16> d16;
+    const hn::CappedTag<float, 8> d8;
+    const int N = int(hn::Lanes(d8));
+    const int32_t* words = srgb8_bucket_words();
+    for (int ly = 0; ly < tile.height; ++ly) {
+        uint8_t* row = frame_srgb8 + (size_t(tile.y0 + ly) * size_t(frame_width) + size_t(tile.x0)) * 3;
+        int lx = 0;
+        if constexpr (hn::MaxLanes(hn::CappedTag<float, 16>()) == 16)
+            for (; lx + 16 <= tile.width; lx += 16)
+                ResolveRowVectorSrgb8(d16, ids, r, g, b, tile_pixel_index(lx, ly), background, scale, words,
+                                      row + 3 * lx);
+        for (; lx + N <= tile.width; lx += N)
+            ResolveRowVectorSrgb8(d8, ids, r, g, b, tile_pixel_index(lx, ly), background, scale, words, row + 3 * lx);
+        for (; lx < tile.width; ++lx)
+            detail::resolve_pixel_srgb8(ids, r, g, b, tile_pixel_index(lx, ly), background, scale, row + 3 * lx);
+    }
+}
+
 }  // namespace HWY_NAMESPACE
 }  // namespace wc
 HWY_AFTER_NAMESPACE();
@@ -384,6 +438,13 @@ namespace wc {
 HWY_EXPORT(RasterTriangles);
 HWY_EXPORT(GatherTriangle);
 HWY_EXPORT(ResolveTile);
+HWY_EXPORT(ResolveTileSrgb8);
+
+void resolve_tile_srgb8_simd(const TileRegion& tile, const uint32_t* ids, const float* r, const float* g,
+                             const float* b, const float background[3], float scale, uint8_t* frame_srgb8,
+                             int frame_width) {
+    HWY_DYNAMIC_DISPATCH(ResolveTileSrgb8)(tile, ids, r, g, b, background, scale, frame_srgb8, frame_width);
+}
 
 void resolve_tile_simd(const TileRegion& tile, const uint32_t* ids, const float* r, const float* g, const float* b,
                        const float background[3], float* frame_rgb, int frame_width) {

@@ -106,6 +106,16 @@ void resolve_tile_reference(const TileRegion& tile, const uint32_t* ids, const f
 void resolve_tile_simd(const TileRegion& tile, const uint32_t* ids, const float* r, const float* g, const float* b,
                        const float background[3], float* frame_rgb, int frame_width);
 
+// The same pass for an 8-bit output: each channel x `scale` (the exposure) encoded to 8-bit
+// sRGB, the bytes srgb8_encode_batch gives (material/colour.h), into the rows of an RGB8 image
+// `frame_width` pixels wide. The frame then needs no float framebuffer and no second pass.
+void resolve_tile_srgb8_reference(const TileRegion& tile, const uint32_t* ids, const float* r, const float* g,
+                                  const float* b, const float background[3], float scale, uint8_t* frame_srgb8,
+                                  int frame_width);
+void resolve_tile_srgb8_simd(const TileRegion& tile, const uint32_t* ids, const float* r, const float* g,
+                             const float* b, const float background[3], float scale, uint8_t* frame_srgb8,
+                             int frame_width);
+
 // Number of pixels of the triangle's bounds inside the tile (an upper bound of what it appends).
 uint32_t bounds_pixels_in_tile(const SetupTriangle& tri, const TileRegion& tile);
 

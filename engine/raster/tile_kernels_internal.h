@@ -2,6 +2,7 @@
 #pragma once
 
 #include "engine/raster/tile_kernels.h"
+#include "wetcloth/material/colour.h"
 
 #include <algorithm>
 #include <bit>
@@ -33,6 +34,14 @@ inline void resolve_pixel(const uint32_t* ids, const float* r, const float* g, c
     out[0] = drawn ? r[p] : background[0];
     out[1] = drawn ? g[p] : background[1];
     out[2] = drawn ? b[p] : background[2];
+}
+
+// The same pixel encoded to 8-bit sRGB (x scale), as srgb8_encode_batch encodes it.
+inline void resolve_pixel_srgb8(const uint32_t* ids, const float* r, const float* g, const float* b, int p,
+                                const float background[3], float scale, uint8_t* out) {
+    float rgb[3];
+    resolve_pixel(ids, r, g, b, p, background, rgb);
+    srgb8_encode_batch(rgb, scale, out, 3);
 }
 
 }  // namespace wc::detail

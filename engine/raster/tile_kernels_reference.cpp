@@ -137,4 +137,14 @@ void resolve_tile_reference(const TileRegion& tile, const uint32_t* ids, const f
     }
 }
 
+void resolve_tile_srgb8_reference(const TileRegion& tile, const uint32_t* ids, const float* r, const float* g,
+                                  const float* b, const float background[3], float scale, uint8_t* frame_srgb8,
+                                  int frame_width) {
+    for (int ly = 0; ly < tile.height; ++ly) {
+        uint8_t* row = frame_srgb8 + (size_t(tile.y0 + ly) * size_t(frame_width) + size_t(tile.x0)) * 3;
+        for (int lx = 0; lx < tile.width; ++lx)
+            detail::resolve_pixel_srgb8(ids, r, g, b, tile_pixel_index(lx, ly), background, scale, row + 3 * lx);
+    }
+}
+
 }  // namespace wc

@@ -82,6 +82,38 @@ TEST_CASE("frames are bit-identical for 1 and 2 and 7 threads", "[render][determ
     }
 }
 
+TEST_CASE("an 8-bit frame is the linear frame's sRGB bytes, with no float framebuffer", "[render][srgb8]") {
+    wc::Scene bench = wc::load_gltf(wc::test::shared_path("bench/drape.gltf"));
+    wc::Scene builtin = wc::make_default_scene();
+    builtin.exposure = 1.7f;  // the tiles apply the exposure as frame_to_srgb8 does
+    for (const wc::Scene* scene : {&bench, &builtin})
+        for (wc::ShadingMode mode : {wc::ShadingMode::Analytic, wc::ShadingMode::WetMask})
+            for (wc::KernelPath kernels : {wc::KernelPath::Simd, wc::KernelPath::Reference}) {
+                wc::Renderer renderer(*scene);
+                wc::RenderSettings settings;
+                settings.width = 333, settings.height = 201, settings.mode = mode, settings.kernels = kernels;
+                wc::Frame linear, eight;
+                renderer.render(settings, linear);
+                const std::vector<unsigned char> expected = wc::frame_to_srgb8(linear);
+                for (int threads : {1, 2, 7}) {
+                    INFO(scene->source << " mode " << wc::shading_mode_name(mode) << " kernels "
+                                       << wc::kernel_path_name(kernels) << " threads " << threads);
+                    settings.threads = threads;
+                    const std::vector<uint8_t>& bytes = renderer.render_srgb8(settings, eight);
+                    REQUIRE(eight.rgb.empty());
+                    REQUIRE(bytes == expected);
+                    REQUIRE(wc::frame_to_srgb8(eight) == expected);
+                    REQUIRE(eight.counters.framebuffer_bytes == uint64_t(333) * 201 * 3);
+                    REQUIRE(eight.counters.shaded_pixels == linear.counters.shaded_pixels);
+                }
+                // Back to linear: the float framebuffer again, and no stale bytes.
+                settings.output = wc::FrameOutput::Linear;
+                renderer.render(settings, eight);
+                REQUIRE(eight.srgb8.empty());
+                REQUIRE(wc::frame_to_srgb8(eight) == expected);
+            }
+}
+
 TEST_CASE("bench frame matches the llvmpipe peer at PSNR >= 40 dB", "[render][peer]") {
     wc::Scene scene = wc::load_gltf(wc::test::shared_path("bench/drape.gltf"));
     for (const char* t : {"0", "0.3", "0.6"}) {

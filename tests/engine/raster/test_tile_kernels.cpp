@@ -6,11 +6,13 @@
 #include "engine/scene/scene.h"
 #include "engine/raster/tile_kernels.h"
 #include "tests/support.h"
+#include "wetcloth/material/colour.h"
 
 #include <catch2/catch.hpp>
 #include <hwy/targets.h>
 
 #include <cstring>
+#include <limits>
 #include <random>
 #include <vector>
 
@@ -253,4 +255,73 @@ TEST_CASE("SIMD tile resolve writes the tile's rows exactly as the reference, an
         for (float x : expected) untouched += x == -7.0f;
         REQUIRE(untouched == expected.size() - size_t(tile.width) * tile.height * 3);
     }
+}
+
+TEST_CASE("the 8-bit tile resolve gives srgb8_encode_batch's bytes on every target, and nothing else", "[kernels]") {
+    std::mt19937 rng(23);
+    std::uniform_real_distribution<float> unit(-0.1f, 1.3f);
+    std::uniform_int_distribution<uint32_t> below_one(0, 0x3f800000u);  // every bit pattern in [0, 1]
+    std::vector<uint32_t> ids(wc::kTilePixels);
+    std::vector<float> rgb(3 * size_t(wc::kTilePixels));
+    const float specials[] = {0.0f,
+                              -0.0f,
+                              1.0f,
+                              -1.0f,
+                              0.0031308f,
+                              1e-38f,
+                              1e-45f,
+                              0.99999994f,
+                              1.0000001f,
+                              std::numeric_limits<float>::infinity(),
+                              -std::numeric_limits<float>::infinity(),
+                              std::numeric_limits<float>::quiet_NaN()};
+    for (size_t i = 0; i < rgb.size(); ++i) {
+        const uint32_t pick = rng() % 4;
+        if (pick == 0) {
+            rgb[i] = unit(rng);
+        } else if (pick == 1) {
+            const uint32_t bits = below_one(rng);
+            std::memcpy(&rgb[i], &bits, sizeof bits);
+        } else if (pick == 2) {  // next to a bucket's start: where the table's words change
+            const uint32_t bits = (below_one(rng) & ~uint32_t(0x7fff)) + (rng() % 3) - 1;
+            std::memcpy(&rgb[i], &bits, sizeof bits);
+        } else {
+            rgb[i] = specials[rng() % (sizeof specials / sizeof specials[0])];
+        }
+    }
+    for (int p = 0; p < wc::kTilePixels; ++p) ids[p] = rng() % 4 == 0 ? wc::kNoTriangle : uint32_t(rng() % 50);
+    const float* r = rgb.data();
+    const float* g = r + wc::kTilePixels;
+    const float* b = g + wc::kTilePixels;
+    const float background[3] = {0.18f, 0.2f, 0.24f};
+    const int frame_width = 203, frame_height = 140;
+    for (float scale : {1.0f, 0.73f, 2.5f})
+        for (wc::TileRegion tile : {wc::TileRegion{64, 64, 64, 64}, wc::TileRegion{192, 128, 11, 12},
+                                    wc::TileRegion{64, 0, 27, 5}, wc::TileRegion{0, 64, 3, 1}}) {
+            INFO("scale " << scale << " tile at " << tile.x0 << "," << tile.y0 << " size " << tile.width << "x"
+                          << tile.height);
+            // The definition: the float resolve, then frame_to_srgb8's encoding of each value.
+            std::vector<float> linear(size_t(frame_width) * frame_height * 3, 0.0f);
+            wc::resolve_tile_reference(tile, ids.data(), r, g, b, background, linear.data(), frame_width);
+            std::vector<uint8_t> defined(linear.size());
+            wc::srgb8_encode_batch(linear.data(), scale, defined.data(), linear.size());
+            std::vector<uint8_t> expected(linear.size(), 77);
+            wc::resolve_tile_srgb8_reference(tile, ids.data(), r, g, b, background, scale, expected.data(),
+                                             frame_width);
+            size_t written = 0;
+            for (int ly = 0; ly < tile.height; ++ly) {
+                const size_t row = (size_t(tile.y0 + ly) * frame_width + tile.x0) * 3;
+                REQUIRE(std::memcmp(&expected[row], &defined[row], size_t(tile.width) * 3) == 0);
+                for (size_t i = row; i < row + size_t(tile.width) * 3; ++i) written += expected[i] != 77;
+            }
+            // Outside the tile's rows nothing changed (77 is also a value inside: count those).
+            size_t changed = 0;
+            for (uint8_t v : expected) changed += v != 77;
+            REQUIRE(changed == written);
+            for_each_target([&](const char*) {
+                std::vector<uint8_t> got(expected.size(), 77);
+                wc::resolve_tile_srgb8_simd(tile, ids.data(), r, g, b, background, scale, got.data(), frame_width);
+                REQUIRE(got == expected);
+            });
+        }
 }
