@@ -21,7 +21,7 @@ struct FrameCounters {
     uint64_t blocks_touched = 0;          // 8x8 blocks whose coverage was evaluated
     uint64_t covered_pixels = 0;          // fragments inside a triangle (before the depth test)
     uint64_t shaded_pixels = 0;           // visible pixels, each shaded exactly once
-    uint64_t helper_pixels = 0;           // 2x2 quad lanes interpolated for derivatives only
+    uint64_t helper_pixels = 0;           // 2x2 quad lanes of triangles whose material reads derivatives
     uint64_t wet_material_pixels = 0;     // shaded pixels of wet materials
     uint64_t wet_pixels = 0;              // of those, pixels with M > 0
     uint64_t probe_pixels = 0;            // shaded pixels that sampled a probe (probe mode)

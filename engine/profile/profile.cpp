@@ -33,7 +33,8 @@ std::vector<StageCost> frame_stages(const Frame& frame, double srgb_ms) {
     s.push_back({"bin merge", "wall, one thread", t.merge_ms, t.merge_ms});
     s.push_back({"raster+depth", "tiles; one fused kernel: coverage and depth test are not timed apart",
                  t.raster_thread_ms * scale});
-    s.push_back({"interpolation", "tiles; 2x2 quads, helpers included", t.gather_thread_ms * scale});
+    s.push_back({"interpolation", "tiles; visible pixels, and helper lanes where a material reads derivatives",
+                 t.gather_thread_ms * scale});
     const double split = p.texture_ms + p.mask_noise_ms + p.threshold_noise_ms + p.brdf_ms + p.probe_ms;
     if (split > 0.0) {
         // The parts are timed inside shade_thread_ms; a rounding-size rest is spread over them

@@ -273,8 +273,7 @@ void GatherTriangle(const wc::GatherTriangle& g, uint32_t id, const TileRegion& 
             }
             const int n = std::popcount(visible);
             counts.shaded += n;
-            counts.helpers += 4 * detail::quads_touched(visible) - n;
-            if (counts.block_helpers) counts.block_helpers[block] += uint32_t(4 * detail::quads_touched(visible) - n);
+            if (g.derivatives) detail::count_helpers(visible, n, block, counts);
         }
     batch.count = end;
     if (end == first) return;

@@ -87,7 +87,7 @@ struct GatherBatch {
 
 struct GatherCounts {
     uint64_t shaded = 0;                // visible pixels appended
-    uint64_t helpers = 0;               // 2x2 quad lanes the triangle touches but does not own
+    uint64_t helpers = 0;               // 2x2 quad lanes the triangle touches but does not own (derivatives only)
     uint32_t* block_helpers = nullptr;  // optional per-block tally (by * kBlocksPerTile + bx)
 };
 

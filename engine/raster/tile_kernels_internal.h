@@ -27,6 +27,15 @@ inline int quads_touched(uint64_t mask) {
     return std::popcount(quads);
 }
 
+// The helper lanes of a triangle's visible pixels in one block (mask `visible`, n of them): the
+// lanes of their 2x2 quads it does not own, which a derivative reads. Counted only for
+// triangles whose material reads derivatives: no lane is evaluated for the others.
+inline void count_helpers(uint64_t visible, int n, int block, GatherCounts& counts) {
+    const int helpers = 4 * quads_touched(visible) - n;
+    counts.helpers += uint64_t(helpers);
+    if (counts.block_helpers) counts.block_helpers[block] += uint32_t(helpers);
+}
+
 // One framebuffer pixel of a tile's resolve: its colour from the planes, or the background.
 inline void resolve_pixel(const uint32_t* ids, const float* r, const float* g, const float* b, int p,
                           const float background[3], float* out) {

@@ -10,9 +10,9 @@
 namespace wc {
 namespace {
 
+using detail::count_helpers;
 using detail::local_bounds;
 using detail::LocalBounds;
-using detail::quads_touched;
 
 // Perspective-correct source barycentrics of pixel offset (fx, fy) from the triangle's corner,
 // in the order the SIMD kernel uses.
@@ -122,9 +122,7 @@ void gather_triangle_reference(const GatherTriangle& g, uint32_t id, const TileR
             }
             int n = std::popcount(visible);
             counts.shaded += n;
-            counts.helpers += 4 * quads_touched(visible) - n;
-            if (counts.block_helpers)
-                counts.block_helpers[by * kBlocksPerTile + bx] += uint32_t(4 * quads_touched(visible) - n);
+            if (g.derivatives) count_helpers(visible, n, by * kBlocksPerTile + bx, counts);
         }
 }
 

@@ -114,6 +114,21 @@ TEST_CASE("an 8-bit frame is the linear frame's sRGB bytes, with no float frameb
             }
 }
 
+TEST_CASE("helper lanes only where a material reads derivatives: none on the bench", "[render][counters]") {
+    wc::Scene bench = wc::load_gltf(wc::test::shared_path("bench/drape.gltf"));
+    wc::Renderer renderer(bench);
+    wc::RenderSettings settings;
+    settings.width = 320, settings.height = 180;
+    wc::Frame plain, filtered;
+    renderer.render(settings, plain);
+    settings.quality.mask_filter = true;  // the print-edge filter reads the uv derivatives of wet pixels
+    renderer.render(settings, filtered);
+    REQUIRE(plain.counters.shaded_pixels == filtered.counters.shaded_pixels);
+    REQUIRE(plain.counters.helper_pixels == 0);
+    REQUIRE(filtered.counters.helper_pixels > 0);
+    REQUIRE((filtered.counters.wet_material_pixels + filtered.counters.helper_pixels) % 4 == 0);
+}
+
 TEST_CASE("bench frame matches the llvmpipe peer at PSNR >= 40 dB", "[render][peer]") {
     wc::Scene scene = wc::load_gltf(wc::test::shared_path("bench/drape.gltf"));
     for (const char* t : {"0", "0.3", "0.6"}) {

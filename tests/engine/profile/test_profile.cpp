@@ -39,13 +39,14 @@ const wc::Scene& default_scene() {
     return scene;
 }
 
-wc::Frame render_profiled(int width, int height, int threads) {
+wc::Frame render_profiled(int width, int height, int threads, bool mask_filter = false) {
     wc::Renderer renderer(default_scene());
     wc::RenderSettings s;
     s.width = width;
     s.height = height;
     s.threads = threads;
     s.profile = true;
+    s.quality.mask_filter = mask_filter;
     wc::Frame frame;
     renderer.render(s, frame);
     return frame;
@@ -134,16 +135,20 @@ TEST_CASE("profile: device files that are malformed or absurd are refused naming
 
 TEST_CASE("profile: the counters keep the pipeline's identities and the blocks add up to the frame", "[profile]") {
     const int w = 203, h = 121;  // partial tiles and blocks at the right and bottom
-    wc::Frame f = render_profiled(w, h, 2);
+    // The mask filter reads derivatives on the wet cloth (the built-in scene has no texture), so
+    // its triangles have helper lanes and the ground's have none.
+    wc::Frame f = render_profiled(w, h, 2, true);
     const wc::FrameCounters& c = f.counters;
     REQUIRE(c.shaded_pixels > 1000);
+    REQUIRE(c.helper_pixels > 0);
+    CHECK(render_profiled(w, h, 2).counters.helper_pixels == 0);  // nothing reads a derivative
     // Each visible pixel was covered by at least one fragment before the depth test; a pixel
     // is shaded once at most.
     CHECK(c.shaded_pixels <= c.covered_pixels);
     CHECK(c.shaded_pixels <= uint64_t(w) * h);
-    // Every (triangle, 2x2 quad) pair interpolates four lanes: owned (shaded) or helpers.
-    CHECK((c.shaded_pixels + c.helper_pixels) % 4 == 0);
-    CHECK(c.helper_pixels <= 3 * c.shaded_pixels);
+    // Every (wet triangle, 2x2 quad) pair has four lanes: owned (shaded) or helpers.
+    CHECK((c.wet_material_pixels + c.helper_pixels) % 4 == 0);
+    CHECK(c.helper_pixels <= 3 * c.wet_material_pixels);
     CHECK(c.wet_pixels <= c.wet_material_pixels);
     CHECK(c.wet_material_pixels <= c.shaded_pixels);
     CHECK(c.triangles_culled + c.triangles_nonfinite + c.triangles_out_of_range <= c.triangles_in);
@@ -159,7 +164,7 @@ TEST_CASE("profile: the counters keep the pipeline's identities and the blocks a
             covered += b.covered, shaded += b.shaded, helper += b.helper, wet += b.wet;
             const int pixels = std::min(8, w - 8 * bx) * std::min(8, h - 8 * by);
             CHECK(b.shaded <= uint32_t(pixels));
-            CHECK((b.shaded + b.helper) % 4 == 0);  // quads never straddle blocks
+            CHECK(b.helper <= 3 * b.shaded);  // quads never straddle blocks: each has an owned lane here
             CHECK(b.time_ns >= 0.0f);
             if (b.shaded > 0) CHECK(b.triangles > 0);
         }

@@ -197,7 +197,28 @@ TEST_CASE("each visible pixel is gathered exactly once and helpers complete 2x2 
         REQUIRE(seen[p] == (drawn ? 1 : 0));
     }
     REQUIRE(r.gather.shaded == visible);
-    REQUIRE((r.gather.shaded + r.gather.helpers) % 4 == 0);  // whole quads
+    // Helpers complete the 2x2 quads of the triangles that read derivatives (every other one
+    // here), and only theirs: counted by hand over the tile's quads.
+    uint64_t helpers = 0, derivative_pixels = 0;
+    for (int qy = 0; qy < 64; qy += 2)
+        for (int qx = 0; qx < 64; qx += 2) {
+            uint32_t lanes[4];
+            for (int k = 0; k < 4; ++k) lanes[k] = r.ids[wc::tile_pixel_index(qx + (k & 1), qy + (k >> 1))];
+            for (int k = 0; k < 4; ++k) {
+                const uint32_t id = lanes[k];
+                if (id == wc::kNoTriangle || !tris.gather[id].derivatives) continue;
+                bool first = true;  // the quad's first lane of this triangle counts its helpers
+                for (int j = 0; j < k; ++j) first &= lanes[j] != id;
+                ++derivative_pixels;
+                if (!first) continue;
+                int owned = 0;
+                for (int j = 0; j < 4; ++j) owned += lanes[j] == id;
+                helpers += uint64_t(4 - owned);
+            }
+        }
+    REQUIRE(derivative_pixels > 0);
+    REQUIRE(r.gather.helpers == helpers);
+    REQUIRE((derivative_pixels + r.gather.helpers) % 4 == 0);  // whole quads
     REQUIRE(r.raster.covered >= visible);
 }
 
