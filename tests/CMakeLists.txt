@@ -20,7 +20,7 @@ set(WETCLOTH_TEST_DEFINITIONS
 set(WETCLOTH_ENGINE_TESTS
   engine/scene/test_texture.cpp
   engine/gltf/test_gltf_loader.cpp
-  engine/raster/test_raster.cpp engine/raster/test_tile_kernels.cpp
+  engine/raster/test_raster.cpp engine/raster/test_setup_kernels.cpp engine/raster/test_tile_kernels.cpp
   engine/pipeline/test_render.cpp engine/pipeline/test_quality_render.cpp
   engine/image/test_image_compare.cpp engine/image/test_image_io.cpp
   engine/probe/test_probe.cpp

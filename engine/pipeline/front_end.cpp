@@ -4,6 +4,7 @@
 #include "engine/pipeline/renderer_impl.h"
 
 #include "engine/raster/clip.h"
+#include "engine/raster/setup_kernels.h"
 
 #include <glm/mat3x3.hpp>
 #include <tbb/parallel_for.h>
@@ -102,44 +103,87 @@ void Renderer::Impl::transform_vertices(size_t instance, size_t begin, size_t en
     }
 }
 
+// What a group of source triangles (at most kSetupBatch) becomes: dropped (counted), one lane of
+// the batch setup (unclipped), or clipped one at a time.
+struct Renderer::Impl::TriangleGroup {
+    enum Kind : uint8_t { Dropped, Batched, Clipped };
+    uint32_t count = 0;
+    uint32_t instance[kSetupBatch], mesh_triangle[kSetupBatch], slot[kSetupBatch];
+    Kind kind[kSetupBatch];
+    SetupBatch batch;
+};
+
+// The per-triangle tests that need no setup (non-finite vertex, outside one plane, clipping),
+// for source triangles [g, g + group.count); the unclipped ones join the batch.
+void Renderer::Impl::classify_triangles(Chunk& chunk, uint32_t g, uint32_t& instance, TriangleGroup& group) {
+    FrameCounters& cnt = chunk.counters;
+    group.batch.count = 0;
+    for (uint32_t n = 0; n < group.count; ++n, ++g) {
+        while (g >= instance_first_triangle[instance + 1]) ++instance;
+        const Mesh& mesh = scene.meshes[scene.instances[instance].mesh];
+        const uint32_t t = g - instance_first_triangle[instance];
+        const InstanceVertices& iv = vertices[instance];
+        const uint32_t i0 = mesh.indices[3 * t], i1 = mesh.indices[3 * t + 1], i2 = mesh.indices[3 * t + 2];
+        ++cnt.triangles_in;
+        group.instance[n] = instance, group.mesh_triangle[n] = t, group.kind[n] = TriangleGroup::Dropped;
+        const uint16_t o0 = iv.outcode[i0], o1 = iv.outcode[i1], o2 = iv.outcode[i2];
+        if ((o0 | o1 | o2) & kOutNonFinite) {
+            ++cnt.triangles_nonfinite;
+        } else if (outside_one_plane(o0, o1, o2)) {
+            ++cnt.triangles_culled;
+        } else if (needs_clipping(o0, o1, o2)) {
+            group.kind[n] = TriangleGroup::Clipped;
+        } else {
+            SetupBatch& b = group.batch;
+            group.kind[n] = TriangleGroup::Batched;
+            group.slot[n] = b.count;
+            b.v[b.count][0] = &iv.screen[i0], b.v[b.count][1] = &iv.screen[i1], b.v[b.count][2] = &iv.screen[i2];
+            b.cull_back[b.count] = !scene.materials[mesh.material].double_sided;
+            b.source[b.count] = g;
+            ++b.count;
+        }
+    }
+}
+
+// Source triangles in chunks of kSetupBatch: the tests per triangle, the setup of the unclipped
+// ones across triangles (setup_kernels.h), then, in submission order, each kept triangle's
+// record and bins, and the clipped ones' fans.
 void Renderer::Impl::triangle_stage(Chunk& chunk) {
     chunk.triangles.clear();
     chunk.bins.clear();
     chunk.counters = FrameCounters{};
     FrameCounters& cnt = chunk.counters;
-    const int width = settings.width, height = settings.height;
     uint32_t instance = uint32_t(std::upper_bound(instance_first_triangle.begin(), instance_first_triangle.end(),
                                                   chunk.first_triangle) -
                                  instance_first_triangle.begin()) -
                         1;
-    for (uint32_t g = chunk.first_triangle; g < chunk.first_triangle + chunk.triangle_count; ++g) {
-        while (g >= instance_first_triangle[instance + 1]) ++instance;
-        const Mesh& mesh = scene.meshes[scene.instances[instance].mesh];
-        const Material& material = scene.materials[mesh.material];
-        const uint32_t t = g - instance_first_triangle[instance];
-        const InstanceVertices& iv = vertices[instance];
-        const uint32_t i0 = mesh.indices[3 * t], i1 = mesh.indices[3 * t + 1], i2 = mesh.indices[3 * t + 2];
-        ++cnt.triangles_in;
-        const uint16_t o0 = iv.outcode[i0], o1 = iv.outcode[i1], o2 = iv.outcode[i2];
-        if ((o0 | o1 | o2) & kOutNonFinite) {
-            ++cnt.triangles_nonfinite;
-            continue;
-        }
-        if (outside_one_plane(o0, o1, o2)) {
-            ++cnt.triangles_culled;
-            continue;
-        }
-        const CullMode cull = material.double_sided ? CullMode::None : CullMode::Back;
-        if (needs_clipping(o0, o1, o2)) {
-            clip_and_bin(chunk, {iv.clip[i0], iv.clip[i1], iv.clip[i2]}, cull, g, instance, t);
-            continue;
-        }
-        BinnedTriangle& bt = chunk.triangles.emplace_back();
-        if (setup_projected_triangle(iv.screen[i0], iv.screen[i1], iv.screen[i2], width, height, cull, g, bt.setup)) {
-            bin_triangle(chunk, bt, instance, t, tiles_x);
-        } else {
-            chunk.triangles.pop_back();
-            ++cnt.triangles_culled;
+    auto group = std::make_unique<TriangleGroup>();
+    SetupTriangle setups[kSetupBatch];
+    uint8_t kept[kSetupBatch];
+    const uint32_t end = chunk.first_triangle + chunk.triangle_count;
+    for (uint32_t g = chunk.first_triangle; g < end; g += group->count) {
+        group->count = std::min(kSetupBatch, end - g);
+        classify_triangles(chunk, g, instance, *group);
+        (settings.kernels == KernelPath::Simd ? setup_projected_batch_simd : setup_projected_batch_reference)(
+            group->batch, settings.width, settings.height, setups, kept);
+        for (uint32_t n = 0; n < group->count; ++n) {
+            const uint32_t inst = group->instance[n], t = group->mesh_triangle[n];
+            if (group->kind[n] == TriangleGroup::Clipped) {
+                const InstanceVertices& iv = vertices[inst];
+                const uint32_t* idx = iv.indices + 3 * size_t(t);
+                const bool double_sided = scene.materials[iv.material].double_sided;
+                clip_and_bin(chunk, {iv.clip[idx[0]], iv.clip[idx[1]], iv.clip[idx[2]]},
+                             double_sided ? CullMode::None : CullMode::Back, g + n, inst, t);
+            } else if (group->kind[n] == TriangleGroup::Batched) {
+                const uint32_t slot = group->slot[n];
+                if (!kept[slot]) {
+                    ++cnt.triangles_culled;
+                    continue;
+                }
+                BinnedTriangle& bt = chunk.triangles.emplace_back();
+                bt.setup = setups[slot];
+                bin_triangle(chunk, bt, inst, t, tiles_x);
+            }
         }
     }
     cnt.bin_entries = chunk.bins.size();

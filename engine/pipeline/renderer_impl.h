@@ -6,6 +6,7 @@
 
 #include "engine/pipeline/renderer.h"
 #include "engine/raster/raster.h"
+#include "engine/raster/setup_kernels.h"
 #include "engine/raster/tile_kernels.h"
 #include "wetcloth/material/probe.h"
 #include "wetcloth/material/shade.h"
@@ -229,6 +230,8 @@ struct Renderer::Impl {
     // Front end (front_end.cpp).
     void vertex_stage();
     void transform_vertices(size_t instance, size_t begin, size_t end);
+    struct TriangleGroup;
+    void classify_triangles(Chunk& chunk, uint32_t first, uint32_t& instance, TriangleGroup& group);
     void triangle_stage(Chunk& chunk);
     void clip_and_bin(Chunk& chunk, const std::array<glm::vec4, 3>& clip, CullMode cull, uint32_t source,
                       uint32_t instance, uint32_t mesh_triangle);
