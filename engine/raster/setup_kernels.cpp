@@ -31,7 +31,7 @@ struct alignas(64) SetupInputs {
 // rule folded into c (a left edge has a > 0, a top edge a == 0 and b > 0).
 template <class D, class V>
 HWY_INLINE void SetupEdges(D d, const V* X, const V* Y, V sign, SetupLanes& out) {
-    const double kOne = double(kSubpixelOne), kHalf = double(kSubpixelOne / 2);
+    const double kOne = double(kSubpixelOne), kHalf = 0.5 * kSubpixelOne;
     for (int k = 0; k < 3; ++k) {
         const int i = (k + 1) % 3, j = (k + 2) % 3;
         const V a = hn::Mul(sign, hn::Sub(Y[i], Y[j]));
@@ -60,7 +60,7 @@ HWY_INLINE void SetupVector(D d, const SetupInputs& in, double width, double hei
     auto keep = hn::AndNot(hn::And(back, hn::Gt(hn::Load(d, in.cull), zero)), hn::Ne(area2, zero));
     // Pixel p is a candidate when its centre p*256 + 128 lies in the fixed-point bounds; the
     // scaling by 1/256 is exact, so floor and ceil give setup_core's integer divisions.
-    const auto half = hn::Set(d, double(kSubpixelOne / 2)), inv_one = hn::Set(d, 1.0 / kSubpixelOne);
+    const auto half = hn::Set(d, 0.5 * kSubpixelOne), inv_one = hn::Set(d, 1.0 / kSubpixelOne);
     const V min_x = hn::Min(hn::Min(X[0], X[1]), X[2]), max_x = hn::Max(hn::Max(X[0], X[1]), X[2]);
     const V min_y = hn::Min(hn::Min(Y[0], Y[1]), Y[2]), max_y = hn::Max(hn::Max(Y[0], Y[1]), Y[2]);
     const V bx0 = hn::Max(zero, hn::Ceil(hn::Mul(hn::Sub(min_x, half), inv_one)));
