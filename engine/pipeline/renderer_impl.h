@@ -7,6 +7,7 @@
 #include "engine/core/parallel.h"
 #include "engine/pipeline/renderer.h"
 #include "engine/raster/raster.h"
+#include "engine/raster/setup_kernels.h"
 #include "engine/raster/tile_kernels.h"
 #include "wetcloth/material/probe.h"
 #include "wetcloth/material/shade.h"
@@ -182,6 +183,9 @@ struct Renderer::Impl {
                                      uint32_t count, GatherCounts& gc, Frame& frame);
         void (*resolve_tile)(const TileRegion& tile, const uint32_t* ids, const float* r, const float* g,
                              const float* b, const float background[3], float* frame_rgb, int frame_width);
+        void (*resolve_tile_srgb8)(const TileRegion& tile, const uint32_t* ids, const float* r, const float* g,
+                                   const float* b, const float background[3], float scale, uint8_t* frame_srgb8,
+                                   int frame_width);
     };
     static const TileKernels& tile_kernels(KernelPath path);  // tile_stage.cpp
 
@@ -221,6 +225,8 @@ struct Renderer::Impl {
     // Front end (front_end.cpp).
     void vertex_stage();
     void transform_vertices(size_t instance, size_t begin, size_t end);
+    struct TriangleGroup;
+    void classify_triangles(Chunk& chunk, uint32_t first, uint32_t& instance, TriangleGroup& group);
     void triangle_stage(Chunk& chunk);
     void clip_and_bin(Chunk& chunk, const std::array<glm::vec4, 3>& clip, CullMode cull, uint32_t source,
                       uint32_t instance, uint32_t mesh_triangle);

@@ -10,9 +10,9 @@
 namespace wc {
 namespace {
 
+using detail::count_helpers;
 using detail::local_bounds;
 using detail::LocalBounds;
-using detail::quads_touched;
 
 // Perspective-correct source barycentrics of pixel offset (fx, fy) from the triangle's corner,
 // in the order the SIMD kernel uses.
@@ -122,9 +122,7 @@ void gather_triangle_reference(const GatherTriangle& g, uint32_t id, const TileR
             }
             int n = std::popcount(visible);
             counts.shaded += n;
-            counts.helpers += 4 * quads_touched(visible) - n;
-            if (counts.block_helpers)
-                counts.block_helpers[by * kBlocksPerTile + bx] += uint32_t(4 * quads_touched(visible) - n);
+            if (g.derivatives) count_helpers(visible, n, by * kBlocksPerTile + bx, counts);
         }
 }
 
@@ -134,6 +132,16 @@ void resolve_tile_reference(const TileRegion& tile, const uint32_t* ids, const f
         float* row = frame_rgb + (size_t(tile.y0 + ly) * size_t(frame_width) + size_t(tile.x0)) * 3;
         for (int lx = 0; lx < tile.width; ++lx)
             detail::resolve_pixel(ids, r, g, b, tile_pixel_index(lx, ly), background, row + 3 * lx);
+    }
+}
+
+void resolve_tile_srgb8_reference(const TileRegion& tile, const uint32_t* ids, const float* r, const float* g,
+                                  const float* b, const float background[3], float scale, uint8_t* frame_srgb8,
+                                  int frame_width) {
+    for (int ly = 0; ly < tile.height; ++ly) {
+        uint8_t* row = frame_srgb8 + (size_t(tile.y0 + ly) * size_t(frame_width) + size_t(tile.x0)) * 3;
+        for (int lx = 0; lx < tile.width; ++lx)
+            detail::resolve_pixel_srgb8(ids, r, g, b, tile_pixel_index(lx, ly), background, scale, row + 3 * lx);
     }
 }
 
