@@ -67,6 +67,10 @@ std::vector<Command> make_commands() {
                 add_reference_options, run_reference),
         command("compare", "Error metrics between two images: rms, psnr (8-bit sRGB, peak 255), max, ssim",
                 add_compare_options, run_compare),
+        command("info",
+                "List what a scene holds: meshes, materials (wet or dry), skins, animations, camera, lights, "
+                "probes",
+                add_info_options, run_info),
         command("profile", "Per-stage costs of a frame, its counters, a cost heatmap, and a verdict per device budget",
                 add_profile_options, run_profile),
     };

@@ -56,9 +56,30 @@ void add_scene_options(CLI::App& command, SceneOptions& o) {
         ->capture_default_str();
     command.add_option("--probe", o.probe_dir,
                        "Probe mode: load baked probes from this folder (wetcloth bake-probe) instead of baking");
+    command.add_option("--animation", o.animation,
+                       "Pose the scene by this glTF animation (name or index; wetcloth info lists them)");
+    command.add_option("--anim-time", o.anim_time,
+                       "Second of --animation to draw (clamped to its keys; default: its first key)");
 }
 
 namespace {
+
+// --animation and --anim-time: the scene posed at that second. A scene without its own camera
+// is framed once in the rest pose, so the view stays still while the character moves.
+void pose_prepared(Prepared& p, const SceneOptions& o) {
+    if (o.anim_time && !std::isfinite(*o.anim_time)) fail("--anim-time must be a finite number of seconds");
+    if (o.animation.empty()) {
+        if (o.anim_time) fail("--anim-time needs --animation NAME|INDEX (wetcloth info lists them)");
+        return;
+    }
+    p.animation = find_animation(p.scene, o.animation);
+    p.anim_seconds = o.anim_time.value_or(p.scene.animations[size_t(p.animation)].start);
+    if (!p.scene.camera.present) {
+        p.scene.camera = frame_scene_bounds(p.scene, float(p.settings.width) / float(p.settings.height));
+        p.scene.camera.present = true;
+    }
+    pose_scene(p.scene, p.animation, p.anim_seconds, p.settings.kernels == KernelPath::Reference);
+}
 
 void parse_size(const std::string& text, int& width, int& height) {
     int w = 0, h = 0;
@@ -177,6 +198,7 @@ Prepared prepare(const SceneOptions& o) {
     make_materials_wet(p.scene, o.wet);
     apply_wet_overrides(p.scene, o.set);
     p.settings.time = p.scene.time.value_or(0.3);
+    pose_prepared(p, o);
     return p;
 }
 
@@ -274,7 +296,24 @@ void add_animate_options(CLI::App& command, AnimateOptions& o) {
     command.add_option("--out-dir", o.out_dir, "Folder for frame_NNNN.png")->required();
     command.add_option("--first", o.first, "First frame index to render (sharding)");
     command.add_option("--last", o.last, "Last frame index to render, inclusive (sharding)");
+    command.add_option("--anim-from", o.anim_from,
+                       "With --animation: its second at the first frame (default: its first key)");
+    command.add_option("--anim-to", o.anim_to,
+                       "With --animation: its second at the last frame (default: its last key); past the last "
+                       "key it loops");
 }
+
+namespace {
+
+// The animation clock of frame i of `frames`: --anim-from to --anim-to linearly, wrapped into
+// the animation's [first key, last key] past its end, so a walk cycle keeps walking.
+double anim_seconds_at(const Animation& a, double from, double to, int i, int frames) {
+    const double s = frames == 1 ? from : from + (to - from) * double(i) / double(frames - 1);
+    if (s <= a.end || !(a.duration() > 0.0)) return s;
+    return a.start + std::fmod(s - a.start, a.duration());
+}
+
+}  // namespace
 
 int run_animate(const AnimateOptions& o) {
     check_time("--from", o.from);
@@ -283,11 +322,22 @@ int run_animate(const AnimateOptions& o) {
     int first = o.first.value_or(0), last = o.last.value_or(o.frames - 1);
     if (first < 0 || last >= o.frames || first > last)
         fail("--first/--last: need 0 <= first <= last < frames (" + std::to_string(o.frames) + ")");
+    if (o.scene.anim_time) fail("--anim-time: animate takes --anim-from and --anim-to");
+    if ((o.anim_from || o.anim_to) && o.scene.animation.empty())
+        fail("--anim-from/--anim-to need --animation NAME|INDEX (wetcloth info lists them)");
+    for (const auto& [name, value] : {std::pair{"--anim-from", o.anim_from}, std::pair{"--anim-to", o.anim_to}})
+        if (value && !std::isfinite(*value)) fail(std::string(name) + " must be a finite number of seconds");
     Prepared p = prepare(o.scene);
+    const Animation* animation = p.animation >= 0 ? &p.scene.animations[size_t(p.animation)] : nullptr;
+    const double anim_from = o.anim_from.value_or(animation ? animation->start : 0.0);
+    const double anim_to = o.anim_to.value_or(animation ? animation->end : 0.0);
+    const bool kernels_ref = p.settings.kernels == KernelPath::Reference;
+    if (animation)
+        pose_scene(p.scene, p.animation, anim_seconds_at(*animation, anim_from, anim_to, first, o.frames), kernels_ref);
     std::error_code ec;
     std::filesystem::create_directories(o.out_dir, ec);
     if (ec) fail(o.out_dir + ": cannot create folder (" + ec.message() + ")");
-    // Probes are baked once, at the first frame's time.
+    // Probes are baked once, at the first frame's time and pose.
     setup_probes(p, o.scene, o.frames == 1 ? o.from : o.from + (o.to - o.from) * double(first) / double(o.frames - 1));
     Renderer renderer(p.scene);
     attach_probes(p, renderer);
@@ -297,6 +347,8 @@ int run_animate(const AnimateOptions& o) {
     for (int i = first; i <= last; ++i) {
         double t = o.frames == 1 ? o.from : o.from + (o.to - o.from) * double(i) / double(o.frames - 1);
         p.settings.time = t;
+        if (animation)
+            pose_scene(p.scene, p.animation, anim_seconds_at(*animation, anim_from, anim_to, i, o.frames), kernels_ref);
         renderer.render(p.settings, frame);
         char name[32];
         std::snprintf(name, sizeof name, "frame_%04d.png", i);

@@ -36,6 +36,10 @@ struct SceneOptions {
     int wet_rate = 1;
     bool static_per_vertex = false;
     std::string env_brdf = "split-sum";
+    // The pose (README "Posing and animating a character"): a glTF animation by name or index
+    // and the second of it to draw; no animation: the rest pose.
+    std::string animation;
+    std::optional<double> anim_time;
 };
 void add_scene_options(CLI::App& command, SceneOptions& options);
 
@@ -46,6 +50,8 @@ struct Prepared {
     RenderSettings settings;
     std::vector<BakedProbe> probes;   // probe mode: baked or loaded (the renderer points into them)
     std::vector<int> instance_probe;  // per instance: index into probes, or -1
+    int animation = -1;               // Scene::animations index (--animation), or -1: rest pose
+    double anim_seconds = 0.0;        // the second of it the scene is posed at
 };
 Prepared prepare(const SceneOptions& options);
 // Probe mode: bakes the probes the frame needs at `time` (or loads --probe DIR); else nothing.
@@ -74,6 +80,7 @@ struct AnimateOptions {
     int frames = 0;
     std::string out_dir;
     std::optional<int> first, last;
+    std::optional<double> anim_from, anim_to;  // default: the animation's first and last key
 };
 
 struct BenchOptions {
@@ -99,6 +106,13 @@ int run_render(const RenderOptions& options);
 int run_animate(const AnimateOptions& options);
 int run_eval(const EvalOptions& options);
 int run_bench(const BenchOptions& options);
+
+// wetcloth info (apps/info_command.cpp): what a scene file holds.
+struct InfoOptions {
+    std::string path;
+};
+void add_info_options(CLI::App& command, InfoOptions& options);
+int run_info(const InfoOptions& options);
 
 // wetcloth bake-probe (apps/commands.cpp): bakes the probes plan_probes picks for the frame's
 // camera into a folder that --mode probe --probe DIR loads.

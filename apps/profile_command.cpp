@@ -133,6 +133,8 @@ int run_profile(const ProfileOptions& o) {
     request.warmup = 1;
     request.probes = probe_views(prepared);
     request.instance_probe = prepared.instance_probe;
+    request.animation = prepared.animation;
+    request.anim_seconds = prepared.anim_seconds;
     const ProfileResult run = profile_scene(prepared.scene, request);
     const HostInfo host = describe_host(host_ghz);
     const std::vector<DeviceVerdict> verdicts = judge_devices(prepared.scene, request, run, devices, host_ghz);

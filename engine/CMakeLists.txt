@@ -4,10 +4,13 @@ set(WETCLOTH_ENGINE_SOURCES
   # core: the one error type, one-line text, JSON fields, named values, guarded file reads,
   # staged (atomic) writes
   core/fs_guard.cpp core/staged_file.cpp core/text.cpp core/json_fields.cpp
-  # scene: the in-memory scene, textures, the built-in scene
+  # scene: the in-memory scene, textures, the built-in scene, posing (animation, skinning kernel
+  # beside its reference)
   scene/scene.cpp scene/texture.cpp scene/default_scene.cpp
+  scene/animation.cpp scene/skinning.cpp scene/skinning_reference.cpp
   # gltf: the glTF 2.0 loader, one file per section in the order they run (gltf_loader.cpp)
   gltf/gltf_loader.cpp gltf/prescan.cpp gltf/tinygltf_io.cpp gltf/nodes.cpp gltf/accessors.cpp gltf/materials.cpp gltf/meshes.cpp gltf/traversal.cpp
+  gltf/skins.cpp gltf/animations.cpp
   # raster: clip, setup, tile raster, gather, resolve (each kernel beside its reference)
   raster/clip.cpp raster/raster.cpp raster/tile_kernels.cpp raster/tile_kernels_reference.cpp
   # pipeline: the renderer, one file per stage (vertex -> triangle setup and binning -> tile stage -> shading)

@@ -130,6 +130,7 @@ void Loader::count_indices(uint64_t n) {
         fail("the scene has more than " + std::to_string(kMaxIndices) + " indices in total");
 }
 
+template std::vector<glm::vec<1, float>> Loader::read_floats<1>(const Accessor& a);
 template std::vector<glm::vec<2, float>> Loader::read_floats<2>(const Accessor& a);
 template std::vector<glm::vec<3, float>> Loader::read_floats<3>(const Accessor& a);
 template std::vector<glm::vec<4, float>> Loader::read_floats<4>(const Accessor& a);

@@ -6,9 +6,12 @@
 //   lists; POINTS and LINE* are skipped, counted and reported once on stderr. A scene with no
 //   drawable triangle is an error.
 // - One wc::Mesh per (glTF primitive, skin) reached from the scene, one Instance per node.
-// - Skinned meshes are posed once in the rest pose (each joint at its node's default TRS);
-//   the bind-pose positions stay the noise domain. The skinned node's own transform is ignored
-//   (glTF rule). Animations and morph targets are not applied.
+// - Skins (JOINTS_0/WEIGHTS_0 and JOINTS_1/WEIGHTS_1: up to 8 influences, weights normalized)
+//   and animations (translation, rotation and scale channels; LINEAR, STEP, CUBICSPLINE) are
+//   kept in the Scene; pose_scene (engine/scene/animation.h) poses it, here in the rest pose
+//   (each node at its default TRS). The bind-pose positions stay the noise domain. The skinned
+//   node's own transform is ignored (glTF rule). Morph targets and their weights channels are
+//   not applied (a warning says so).
 // - A primitive without a material gets a glTF default material appended to Scene::materials.
 // - Only images used as some material's baseColorTexture are read and decoded; the others are
 //   never opened.
@@ -29,6 +32,7 @@
 #include "engine/gltf/loader_internal.h"
 
 #include "engine/core/error.h"
+#include "engine/scene/animation.h"
 
 #include <cstdio>
 
@@ -42,10 +46,14 @@ Scene Loader::run() {
     load_with_tinygltf();
     scene_.source = path_;
     check_nodes();
+    load_nodes();
+    load_skins();
     load_materials();
     traverse();
+    load_animations();
     read_scene_extras();
     finish();
+    pose_scene(scene_, -1, 0.0);  // the rest pose: skinned meshes get their posed vertices
     return std::move(scene_);
 }
 

@@ -9,6 +9,7 @@
 #include <tiny_gltf.h>
 #include <nlohmann/json.hpp>
 
+#include <glm/ext/vector_float1.hpp>
 #include <glm/mat3x3.hpp>
 #include <glm/mat4x4.hpp>
 
@@ -35,7 +36,9 @@ constexpr uint64_t kMaxVertices = uint64_t{1} << 27;  // all meshes together, af
 constexpr uint64_t kMaxIndices = uint64_t{1} << 27;   // all meshes together
 constexpr int kMaxNodeDepth = 256;
 constexpr uint32_t kMaxImageSide = 16384;
-constexpr uint64_t kMaxImagePixels = uint64_t{1} << 24;  // 16 Mpx: 256 MiB as float RGBA plus mips
+constexpr uint64_t kMaxImagePixels = uint64_t{1} << 24;    // 16 Mpx: 256 MiB as float RGBA plus mips
+constexpr size_t kMaxJoints = size_t{1} << 16;             // per skin: JOINTS_n are at most 16-bit
+constexpr uint64_t kMaxAnimationKeys = uint64_t{1} << 24;  // key values of all samplers together
 
 // A string from the file, fit to appear in a one-line message.
 inline std::string quoted(const std::string& text) {
@@ -120,10 +123,11 @@ struct AttributeRule {
     std::vector<int> integer_like;  // component types read as unsigned integers
 };
 
-// JOINTS_0 and WEIGHTS_0 of a skinned primitive, per vertex (empty when not skinned).
+// JOINTS_n and WEIGHTS_n of a skinned primitive, per vertex: sets[s][v] is set s (0 or 1) of
+// vertex v (empty when not skinned).
 struct SkinInfluences {
-    std::vector<glm::uvec4> joints;
-    std::vector<glm::vec4> weights;
+    std::vector<std::vector<glm::uvec4>> joints;
+    std::vector<std::vector<glm::vec4>> weights;
 };
 
 class Loader {
@@ -187,8 +191,17 @@ private:
     void load_materials();
     int default_material();
 
+    // ---- skins and animations (skins.cpp, animations.cpp) --------------------------------------
+    void load_nodes();
+    void load_skins();
+    void load_skin(size_t index);
+    void load_animations();
+    void load_animation(size_t index);
+    bool load_channel(const tinygltf::Animation& a, size_t c, Animation& out, const std::string& where);
+    AnimationSampler load_sampler(const tinygltf::AnimationSampler& s, AnimatedPath path, const std::string& where);
+    void check_sampler_values(const AnimationSampler& out, AnimatedPath path, const std::string& where) const;
+
     // ---- meshes (meshes.cpp) -------------------------------------------------------------------
-    const std::vector<glm::mat4>& joint_matrices(int skin_index);
     static glm::vec3 face_normal(const glm::vec3& a, const glm::vec3& b, const glm::vec3& c);
     static void normalize_all(std::vector<glm::vec3>& normals);
     int attribute(const tinygltf::Primitive& p, const char* name) const;
@@ -198,13 +211,13 @@ private:
     size_t read_attributes(const tinygltf::Primitive& prim, const std::string& where, Mesh& mesh);
     void read_skin_influences(const tinygltf::Primitive& prim, int skin_index, size_t n, const std::string& where,
                               SkinInfluences& skin);
+    void store_influences(const SkinInfluences& skin, int skin_index, const tinygltf::Primitive& prim,
+                          const std::string& where, Mesh& mesh) const;
     void check_same_count(const Accessor& a, const char* what, size_t n, const std::string& where) const;
     std::vector<uint32_t> read_indices(const tinygltf::Primitive& prim, size_t n, const std::string& where);
     void triangle_list(int mode, std::vector<uint32_t> idx, const std::string& where, Mesh& mesh);
     void unweld_flat_shaded(Mesh& mesh, SkinInfluences& skin);
     int primitive_material(const tinygltf::Primitive& prim, const std::string& where);
-    void pose(Mesh& mesh, int skin_index, const std::vector<glm::uvec4>& joints, const std::vector<glm::vec4>& weights,
-              const std::string& where);
 
     // ---- scene traversal (traversal.cpp) -------------------------------------------------------
     std::vector<int> scene_roots();
@@ -232,7 +245,7 @@ private:
     std::vector<glm::dmat4> world_;
     int scene_index_ = -1;
     std::map<std::tuple<int, int, int>, int> built_;
-    std::map<int, std::vector<glm::mat4>> joint_matrices_;
+    uint64_t total_keys_ = 0;
     std::map<int, int> image_texture_;
     int default_material_ = -1;
     uint64_t total_vertices_ = 0, total_indices_ = 0;

@@ -1,41 +1,9 @@
 // The glTF loader's meshes section: one wc::Mesh per (glTF primitive, skin), its attributes
 // read through checked accessors, strips and fans as lists, flat-shaded corners unwelded, and a
-// skinned mesh posed once in the rest pose.
+// skinned mesh's joint influences checked and normalized (pose_scene poses it).
 #include "engine/gltf/loader_internal.h"
 
-#include <glm/gtc/matrix_inverse.hpp>
-
 namespace wc::gltf {
-
-// Each joint's skinning matrix: its node's world matrix times its inverse bind matrix (glTF 2.0,
-// skins), computed once per skin.
-const std::vector<glm::mat4>& Loader::joint_matrices(int skin_index) {
-    auto it = joint_matrices_.find(skin_index);
-    if (it != joint_matrices_.end()) return it->second;
-    const tinygltf::Skin& skin = model_.skins[static_cast<size_t>(skin_index)];
-    const std::string name = "skin " + std::to_string(skin_index);
-    if (skin.joints.empty()) fail(name + " has no joints");
-    std::vector<glm::mat4> ibm(skin.joints.size(), glm::mat4(1.0f));
-    if (skin.inverseBindMatrices >= 0) {
-        const Accessor a = accessor(skin.inverseBindMatrices, name + " inverseBindMatrices",
-                                    {TINYGLTF_TYPE_MAT4, {TINYGLTF_COMPONENT_TYPE_FLOAT}, {}}, kMaxVertices);
-        if (a.count < skin.joints.size()) fail(name + " has fewer inverse bind matrices than joints");
-        if (a.data) {
-            for (size_t j = 0; j < skin.joints.size(); ++j) {
-                const unsigned char* p = a.data + j * a.stride;
-                for (int k = 0; k < 16; ++k) ibm[j][k / 4][k % 4] = component_as_float(p + 4 * k, a.component, false);
-            }
-        }
-    }
-    std::vector<glm::mat4> out(skin.joints.size());
-    for (size_t j = 0; j < skin.joints.size(); ++j) {
-        const int node = skin.joints[j];
-        if (node < 0 || static_cast<size_t>(node) >= model_.nodes.size())
-            fail(name + " joint " + std::to_string(j) + " is not a node");
-        out[j] = glm::mat4(world_[static_cast<size_t>(node)] * glm::dmat4(ibm[j]));
-    }
-    return joint_matrices_.emplace(skin_index, std::move(out)).first->second;
-}
 
 glm::vec3 Loader::face_normal(const glm::vec3& a, const glm::vec3& b, const glm::vec3& c) {
     const glm::vec3 n = glm::cross(b - a, c - a);
@@ -96,7 +64,7 @@ int Loader::build_primitive_uncached(int mesh_index, int prim_index, int skin_in
     } else {
         normalize_all(mesh.normals);
     }
-    if (skin_index >= 0) pose(mesh, skin_index, skin.joints, skin.weights, where);
+    if (skin_index >= 0) store_influences(skin, skin_index, prim, where, mesh);
     mesh.material = primitive_material(prim, where);
     scene_.meshes.push_back(std::move(mesh));
     return static_cast<int>(scene_.meshes.size()) - 1;
@@ -142,27 +110,74 @@ size_t Loader::read_attributes(const tinygltf::Primitive& prim, const std::strin
     return n;
 }
 
-// JOINTS_0 and WEIGHTS_0 of a primitive skinned by skin_index, n of each.
+// JOINTS_0/WEIGHTS_0, and JOINTS_1/WEIGHTS_1 where present (8 influences), of a primitive
+// skinned by skin_index, n of each: joints unsigned byte or short, weights float or normalized
+// unsigned byte or short (glTF 2.0, meshes: skinned mesh attributes).
 void Loader::read_skin_influences(const tinygltf::Primitive& prim, int skin_index, size_t n, const std::string& where,
                                   SkinInfluences& skin) {
-    const int j = attribute(prim, "JOINTS_0"), w = attribute(prim, "WEIGHTS_0");
-    if (j < 0 || w < 0)
-        fail(where + " is skinned by skin " + std::to_string(skin_index) + " but has no JOINTS_0/WEIGHTS_0");
-    const Accessor ja = accessor(
-        j, where + " JOINTS_0",
-        {TINYGLTF_TYPE_VEC4, {}, {TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE, TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT}},
-        kMaxVertices);
-    const Accessor wa = accessor(
-        w, where + " WEIGHTS_0",
-        {TINYGLTF_TYPE_VEC4,
-         {TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE, TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT},
-         {}},
-        kMaxVertices);
-    check_same_count(ja, "JOINTS_0", n, where);
-    check_same_count(wa, "WEIGHTS_0", n, where);
-    skin.joints = read_uvec4(ja);
-    skin.weights = read_floats<4>(wa);
-    if (attribute(prim, "JOINTS_1") >= 0) warn("only the first four joint influences (JOINTS_0) are applied");
+    const AttributeRule joint_rule{TINYGLTF_TYPE_VEC4,
+                                   {},
+                                   {TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE, TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT}};
+    const AttributeRule weight_rule{
+        TINYGLTF_TYPE_VEC4,
+        {TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE, TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT},
+        {}};
+    for (int set = 0; set < 2; ++set) {
+        const std::string jn = "JOINTS_" + std::to_string(set), wn = "WEIGHTS_" + std::to_string(set);
+        const int j = attribute(prim, jn.c_str()), w = attribute(prim, wn.c_str());
+        if (set == 1 && j < 0 && w < 0) break;
+        if (j < 0 || w < 0) {
+            fail(where + " is skinned by skin " + std::to_string(skin_index) + " but has " + (j < 0 ? wn : jn) +
+                 " without " + (j < 0 ? jn : wn));
+        }
+        const Accessor ja = accessor(j, where + " " + jn, joint_rule, kMaxVertices);
+        const Accessor wa = accessor(w, where + " " + wn, weight_rule, kMaxVertices);
+        check_same_count(ja, jn.c_str(), n, where);
+        check_same_count(wa, wn.c_str(), n, where);
+        skin.joints.push_back(read_uvec4(ja));
+        skin.weights.push_back(read_floats<4>(wa));
+    }
+}
+
+// The mesh's influences, influence-major, weights divided by their sum (glTF: they should sum
+// to 1); a vertex whose weights are all zero, negative or not finite, or a weighted joint index
+// past the skin's joints, is refused naming the accessor.
+void Loader::store_influences(const SkinInfluences& skin, int skin_index, const tinygltf::Primitive& prim,
+                              const std::string& where, Mesh& mesh) const {
+    const size_t n = mesh.positions.size(), sets = skin.joints.size();
+    const size_t joint_count = scene_.skins[static_cast<size_t>(skin_index)].joints.size();
+    mesh.skin = skin_index;
+    mesh.influences = static_cast<int>(4 * sets);
+    mesh.skin_joints.assign(4 * sets * n, 0);
+    mesh.skin_weights.assign(4 * sets * n, 0.0f);
+    for (size_t v = 0; v < n; ++v) {
+        float sum = 0.0f;
+        for (size_t s = 0; s < sets; ++s) {
+            for (int k = 0; k < 4; ++k) {
+                const float w = skin.weights[s][v][k];
+                const std::string name = "WEIGHTS_" + std::to_string(s);
+                if (!(std::isfinite(w) && w >= 0.0f)) {
+                    fail(where + " " + name + " (accessor " + std::to_string(attribute(prim, name.c_str())) +
+                         ") has weight " + std::to_string(w) + " at vertex " + std::to_string(v) +
+                         " (weights must be finite and >= 0)");
+                }
+                const uint32_t j = skin.joints[s][v][k];
+                if (w > 0.0f && j >= joint_count) {
+                    fail(where + " JOINTS_" + std::to_string(s) + " value " + std::to_string(j) +
+                         " is not below the joint count " + std::to_string(joint_count));
+                }
+                const size_t slot = (4 * s + static_cast<size_t>(k)) * n + v;
+                mesh.skin_joints[slot] = w > 0.0f ? static_cast<int32_t>(j) : 0;  // unweighted: any valid joint
+                mesh.skin_weights[slot] = w;
+                sum += w;
+            }
+        }
+        if (!(sum > 0.0f) || !std::isfinite(sum)) {
+            fail(where + " WEIGHTS_0 (accessor " + std::to_string(attribute(prim, "WEIGHTS_0")) + ") vertex " +
+                 std::to_string(v) + ": all weights are zero (or their sum is not finite)");
+        }
+        for (size_t k = 0; k < 4 * sets; ++k) mesh.skin_weights[k * n + v] /= sum;
+    }
 }
 
 void Loader::check_same_count(const Accessor& a, const char* what, size_t n, const std::string& where) const {
@@ -225,14 +240,19 @@ void Loader::unweld_flat_shaded(Mesh& mesh, SkinInfluences& skin) {
     count_vertices(corners);
     std::vector<glm::vec3> positions(corners), normals(corners);
     std::vector<glm::vec2> uvs(corners);
-    std::vector<glm::uvec4> j2(skin.joints.empty() ? 0 : corners);
-    std::vector<glm::vec4> w2(skin.weights.empty() ? 0 : corners);
+    SkinInfluences s2;
+    for (size_t s = 0; s < skin.joints.size(); ++s) {
+        s2.joints.emplace_back(corners);
+        s2.weights.emplace_back(corners);
+    }
     for (size_t c = 0; c < corners; ++c) {
         const uint32_t v = mesh.indices[c];
         positions[c] = mesh.positions[v];
         uvs[c] = mesh.uvs[v];
-        if (!j2.empty()) j2[c] = skin.joints[v];
-        if (!w2.empty()) w2[c] = skin.weights[v];
+        for (size_t s = 0; s < skin.joints.size(); ++s) {
+            s2.joints[s][c] = skin.joints[s][v];
+            s2.weights[s][c] = skin.weights[s][v];
+        }
     }
     for (size_t t = 0; t + 2 < corners; t += 3) {
         const glm::vec3 fn = face_normal(positions[t], positions[t + 1], positions[t + 2]);
@@ -242,8 +262,7 @@ void Loader::unweld_flat_shaded(Mesh& mesh, SkinInfluences& skin) {
     mesh.positions = std::move(positions);
     mesh.normals = std::move(normals);
     mesh.uvs = std::move(uvs);
-    skin.joints = std::move(j2);
-    skin.weights = std::move(w2);
+    skin = std::move(s2);
     mesh.normals_computed = true;
 }
 
@@ -254,44 +273,6 @@ int Loader::primitive_material(const tinygltf::Primitive& prim, const std::strin
         fail(where + " refers to material " + std::to_string(prim.material) + ", which does not exist");
     }
     return prim.material;
-}
-
-// Linear blend skinning in the rest pose: each vertex by its weight-normalized blend of joint
-// matrices, normals by the blend's inverse transpose (glTF 2.0, skins).
-void Loader::pose(Mesh& mesh, int skin_index, const std::vector<glm::uvec4>& joints,
-                  const std::vector<glm::vec4>& weights, const std::string& where) {
-    const std::vector<glm::mat4>& jm = joint_matrices(skin_index);
-    const size_t n = mesh.positions.size();
-    mesh.posed_positions.resize(n);
-    mesh.posed_normals.resize(n);
-    for (size_t v = 0; v < n; ++v) {
-        const glm::vec4 w = weights[v];
-        const float sum = w.x + w.y + w.z + w.w;
-        glm::mat4 m(0.0f);
-        if (sum > 0.0f && std::isfinite(sum)) {
-            for (int k = 0; k < 4; ++k) {
-                if (w[k] == 0.0f) continue;
-                if (joints[v][k] >= jm.size()) {
-                    fail(where + " JOINTS_0 value " + std::to_string(joints[v][k]) + " is not below the joint count " +
-                         std::to_string(jm.size()));
-                }
-                m += (w[k] / sum) * jm[joints[v][k]];
-            }
-        } else {
-            m = glm::mat4(1.0f);  // no influence: the vertex stays at its bind position
-        }
-        mesh.posed_positions[v] = glm::vec3(m * glm::vec4(mesh.positions[v], 1.0f));
-        mesh.posed_normals[v] = glm::inverseTranspose(glm::mat3(m)) * mesh.normals[v];
-    }
-    if (mesh.normals_computed) {
-        for (size_t t = 0; t + 2 < n; t += 3) {
-            const glm::vec3 fn =
-                face_normal(mesh.posed_positions[t], mesh.posed_positions[t + 1], mesh.posed_positions[t + 2]);
-            mesh.posed_normals[t] = mesh.posed_normals[t + 1] = mesh.posed_normals[t + 2] = fn;
-        }
-    } else {
-        normalize_all(mesh.posed_normals);
-    }
 }
 
 }  // namespace wc::gltf

@@ -62,10 +62,14 @@ void Loader::visit(int index) {
             instance.mesh = built;
             instance.world = node.skin >= 0 ? glm::mat4(1.0f) : world;  // glTF: a skinned node's transform is ignored
             instance.node_name = name;
+            instance.node = node.skin >= 0 ? -1 : index;
             scene_.instances.push_back(std::move(instance));
         }
     }
-    if (node.camera >= 0 && !scene_.camera.present) read_camera(node.camera, world);
+    if (node.camera >= 0 && !scene_.camera.present) {
+        read_camera(node.camera, world);
+        if (scene_.camera.present) scene_.camera.node = index;
+    }
     read_probe_node(index, name, world);
     auto light = node.extensions.find("KHR_lights_punctual");
     if (light != node.extensions.end()) read_light(index, light->second, world);

@@ -71,7 +71,10 @@ ProfileResult profile_scene(const Scene& scene, const ProfileRequest& request) {
         target = best_simd_target_up_to(request.simd_bits);
         scope.emplace(target);
     }
-    Renderer renderer(scene);
+    // An animated request poses its own copy each frame (the renderer reads it by reference).
+    Scene posed = request.animation >= 0 ? scene : Scene{};
+    const Scene& drawn = request.animation >= 0 ? posed : scene;
+    Renderer renderer(drawn);
     if (!request.instance_probe.empty()) renderer.set_probes(request.probes, request.instance_probe);
     Frame frame;
     for (int i = 0; i < request.warmup; ++i) renderer.render(settings, frame);
@@ -80,15 +83,27 @@ ProfileResult profile_scene(const Scene& scene, const ProfileRequest& request) {
     std::vector<std::vector<float>> block_ns;
     ProfileResult r;
     for (int i = 0; i < request.frames; ++i) {
+        PoseTimings pose;
+        if (request.animation >= 0) pose = pose_scene(posed, request.animation, request.anim_seconds);
+        const double pose_ms = pose.nodes_ms + pose.skinning_ms;
         renderer.render(settings, frame);
         auto start = std::chrono::steady_clock::now();
         std::vector<unsigned char> bytes = frame_to_srgb8(frame);
         double srgb = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
         (void)bytes;
         stages.push_back(frame_stages(frame, srgb));
-        total_ms.push_back(frame.timings.total_ms);
+        if (request.animation >= 0) {
+            const double ns = pose.skinned_vertices ? pose_ms * 1e6 / double(pose.skinned_vertices) : 0.0;
+            stages.back().insert(stages.back().begin(), {"skinning",
+                                                         "pose_scene: node transforms and linear blend skinning, " +
+                                                             std::to_string(pose.skinned_vertices) + " vertices, " +
+                                                             std::to_string(ns) + " ns/vertex, one thread",
+                                                         pose_ms, pose_ms});
+            r.skinned_vertices = pose.skinned_vertices;
+        }
+        total_ms.push_back(frame.timings.total_ms + pose_ms);
         srgb_ms.push_back(srgb);
-        frame_ms.push_back(frame.timings.total_ms + srgb);
+        frame_ms.push_back(frame.timings.total_ms + pose_ms + srgb);
         std::vector<float> ns(frame.profile.blocks.size());
         for (size_t b = 0; b < ns.size(); ++b) ns[b] = frame.profile.blocks[b].time_ns;
         block_ns.push_back(std::move(ns));

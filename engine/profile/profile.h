@@ -12,6 +12,7 @@
 #include "engine/pipeline/pipeline.h"
 #include "engine/scene/scene.h"
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -39,6 +40,10 @@ struct ProfileRequest {
     // Probe mode: the probes and each instance's probe (Renderer::set_probes); empty: none.
     std::vector<ProbeView> probes;
     std::vector<int> instance_probe;
+    // >= 0: every frame first poses the scene at this animation's `anim_seconds` (pose_scene),
+    // timed as the stage "skinning", before the renderer's stages.
+    int animation = -1;
+    double anim_seconds = 0.0;
 };
 
 struct ProfileResult {
@@ -49,11 +54,12 @@ struct ProfileResult {
     // The median frame (by total_ms + srgb_ms; the lower middle one for an even count): its
     // stages, which add up to its time.
     std::vector<StageCost> stages;
-    double frame_ms = 0.0;     // its total_ms + srgb_ms
-    double total_ms = 0.0;     // its pipeline total_ms
-    double srgb_ms = 0.0;      // its sRGB conversion
-    bool shade_split = false;  // the pipeline filled FrameProfile's shading parts
-    FrameProfile profile;      // the last frame's blocks, time_ns the per-block median
+    double frame_ms = 0.0;          // its total_ms + srgb_ms
+    double total_ms = 0.0;          // its pipeline total_ms
+    double srgb_ms = 0.0;           // its sRGB conversion
+    bool shade_split = false;       // the pipeline filled FrameProfile's shading parts
+    uint64_t skinned_vertices = 0;  // per frame, when the request poses an animation
+    FrameProfile profile;           // the last frame's blocks, time_ns the per-block median
 };
 
 // Renders request.frames profiled frames (after the warm-up) and keeps the median one. Throws wc::Error

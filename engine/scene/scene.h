@@ -2,6 +2,7 @@
 // camera, lights. Loaded from glTF 2.0 (gltf_loader.cpp) or made in code (default_scene.cpp).
 #pragma once
 
+#include "engine/scene/animation.h"
 #include "engine/scene/texture.h"
 #include "wetcloth/material/wet_params.h"
 
@@ -39,15 +40,22 @@ struct Mesh {
     std::vector<uint32_t> indices;     // 3 per triangle, all < positions.size()
     int material = 0;                  // index into Scene::materials (always valid)
     bool normals_computed = false;
-    // Skinned meshes in their static (rest) pose: world-space positions and normals, with the
+    // Skinned meshes as pose_scene last posed them: world-space positions and normals, with the
     // bind-pose `positions` kept as the noise domain. Empty for unskinned meshes.
     std::vector<glm::vec3> posed_positions, posed_normals;
+    // Skinned meshes: Scene::skins index (-1: none) and `influences` (4 or 8) joints and
+    // weights per vertex, influence-major (entry k * positions.size() + v); weights sum to 1.
+    int skin = -1;
+    int influences = 0;
+    std::vector<int32_t> skin_joints;
+    std::vector<float> skin_weights;
 };
 
 struct Instance {
     int mesh = 0;
     glm::mat4 world{1.0f};  // object -> world; identity (and unused) for posed meshes
     std::string node_name;
+    int node = -1;  // Scene::nodes index pose_scene takes `world` from (-1: fixed)
 };
 
 // Takes an instance's object-space normals to world space: the inverse transpose of world's
@@ -62,6 +70,7 @@ struct Camera {
     float znear = 0.05f;
     float zfar = 0.0f;    // 0: infinite projection
     float aspect = 0.0f;  // 0: take it from the image size
+    int node = -1;        // Scene::nodes index pose_scene takes `world` from (-1: fixed)
 };
 
 struct DirectionalLight {
@@ -94,6 +103,9 @@ struct Scene {
     float exposure = 1.0f;             // scene extras.exposure
     std::optional<double> time;        // extras.wet_cloth.time of the first wet material
     std::vector<ProbeNode> probes;     // reflection probe nodes (engine/probe/probe.h places defaults)
+    std::vector<SceneNode> nodes;      // every glTF node (pose_scene's hierarchy); empty for built-in scenes
+    std::vector<Skin> skins;
+    std::vector<Animation> animations;
 
     Bounds world_bounds() const;
 };
