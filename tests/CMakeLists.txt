@@ -19,6 +19,7 @@ set(WETCLOTH_TEST_DEFINITIONS
 # engine/: one folder per stage, as engine/ is laid out.
 set(WETCLOTH_ENGINE_TESTS
   engine/scene/test_texture.cpp
+  engine/scene/test_pose.cpp
   engine/gltf/test_gltf_loader.cpp
   engine/raster/test_raster.cpp engine/raster/test_tile_kernels.cpp
   engine/pipeline/test_render.cpp engine/pipeline/test_quality_render.cpp

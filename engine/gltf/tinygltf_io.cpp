@@ -2,6 +2,8 @@
 // routed through the scene folder's guard, and images kept encoded until a material needs one.
 #include "engine/gltf/loader_internal.h"
 
+#include <sstream>
+
 #include "engine/core/text.h"
 
 namespace wc::gltf {
@@ -86,8 +88,13 @@ void Loader::load_with_tinygltf() {
         const std::string text = one_line(err.empty() ? warn_text : err);
         fail(text.empty() ? "tinygltf could not load the file" : text);
     }
-    if (!err.empty()) warn(one_line(err));
-    if (!warn_text.empty()) warn(one_line(warn_text));
+    // tinygltf reports a skin without inverseBindMatrices, which glTF allows (identity).
+    for (const std::string* text : {&err, &warn_text}) {
+        std::string kept, line;
+        for (std::istringstream lines(*text); std::getline(lines, line);)
+            if (line.find("'inverseBindMatrices' property is missing") == std::string::npos) kept += line + "\n";
+        if (!one_line(kept).empty()) warn(one_line(kept));
+    }
     std::vector<unsigned char>().swap(file_);
 }
 

@@ -48,7 +48,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     const std::filesystem::path path = g_dir / (glb ? "in.glb" : "in.gltf");
     write(path, data, size);
     try {
-        const wc::Scene scene = wc::load_gltf(path.string());
+        wc::Scene scene = wc::load_gltf(path.string());
         wc::Renderer renderer(scene);
         wc::RenderSettings settings;
         settings.width = 16;
@@ -59,6 +59,13 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
         renderer.render(settings, frame);
         for (float x : frame.rgb)
             if (!std::isfinite(x)) finding("non-finite pixel");
+        // The first animation, if any, past its last key (the pose every sampler clamps to).
+        if (!scene.animations.empty()) {
+            wc::pose_scene(scene, 0, scene.animations[0].end + 1.0);
+            renderer.render(settings, frame);
+            for (float x : frame.rgb)
+                if (!std::isfinite(x)) finding("non-finite pixel in a pose");
+        }
     } catch (const wc::Error& e) {
         const std::string message = e.what();
         if (message.find('\n') != std::string::npos) finding("error of several lines: " + message);

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <fstream>
@@ -173,6 +174,26 @@ uint32_t read_le32(const std::vector<unsigned char>& b, size_t offset) {
 
 std::vector<unsigned char> small_png() {
     return png_rgba(2, 2, {200, 10, 10, 255, 10, 200, 10, 255, 10, 10, 200, 255, 250, 250, 250, 128});
+}
+
+// ---- skins and animations ----------------------------------------------------------------------
+
+// The base triangle skinned to node 1 (one joint, every vertex fully weighted).
+void make_skinned(Doc& d) {
+    d.primitive()["attributes"]["JOINTS_0"] = d.add<uint8_t>({0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0}, kU8, "VEC4");
+    d.primitive()["attributes"]["WEIGHTS_0"] = d.add<float>({1, 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0}, kFloat, "VEC4");
+    d.doc["skins"] = {{{"joints", {1}}}};
+    d.doc["nodes"] = {{{"mesh", 0}, {"skin", 0}}, {{"name", "joint"}}};
+    d.doc["scenes"] = {{{"nodes", {0, 1}}}};
+}
+
+// Animation 0 of one channel on node 1 (`path`), its sampler from `times` and `values`.
+void add_animation(Doc& d, const std::string& path, const std::vector<float>& times, const std::vector<float>& values,
+                   const std::string& interpolation = "LINEAR") {
+    const int in = d.add<float>(times, kFloat, "SCALAR");
+    const int out = d.add<float>(values, kFloat, path == "rotation" ? "VEC4" : "VEC3");
+    d.doc["animations"] = {{{"channels", {{{"sampler", 0}, {"target", {{"node", 1}, {"path", path}}}}}},
+                            {"samplers", {{{"input", in}, {"output", out}, {"interpolation", interpolation}}}}}};
 }
 
 // ---- the table --------------------------------------------------------------------------------
@@ -763,6 +784,147 @@ std::vector<Case> hostile_cases() {
     t.buffer_uri("uri_directory", "sub", {"buffer 0", "is a directory"}, {{"sub/x", {1}}});
     t.image_uri("image_uri_dotdot_deep", "../../../../../../../../etc/passwd", {"outside the scene folder"});
     t.image_uri("image_uri_http", "http://example.com/t.png", {"'http:' scheme"});
+    t.doc("anim_times_not_increasing", "sampler times 0, 1, 1",
+          [](Doc& d) {
+              make_skinned(d);
+              add_animation(d, "translation", {0, 1, 1}, {0, 0, 0, 1, 0, 0, 2, 0, 0});
+          },
+          {"animation 0 sampler 0", "not strictly increasing"});
+    t.doc("anim_output_count", "3 times, 2 translation keys",
+          [](Doc& d) {
+              make_skinned(d);
+              add_animation(d, "translation", {0, 1, 2}, {0, 0, 0, 1, 0, 0});
+          },
+          {"animation 0 sampler 0", "output has 2 keys for 3 times"});
+    t.doc("anim_cubic_output_count", "CUBICSPLINE with one key per time",
+          [](Doc& d) {
+              make_skinned(d);
+              add_animation(d, "translation", {0, 1}, {0, 0, 0, 1, 0, 0}, "CUBICSPLINE");
+          },
+          {"CUBICSPLINE needs 3"});
+    t.doc("anim_nan_key", "a NaN translation key",
+          [](Doc& d) {
+              make_skinned(d);
+              add_animation(d, "translation", {0, 1}, {0, 0, 0, std::nanf(""), 0, 0});
+          },
+          {"output key 1", "not finite"});
+    t.doc("anim_nan_time", "a NaN key time",
+          [](Doc& d) {
+              make_skinned(d);
+              add_animation(d, "translation", {0, std::nanf("")}, {0, 0, 0, 1, 0, 0});
+          },
+          {"input time 1", "not finite"});
+    t.doc("anim_zero_quaternion", "a rotation key (0, 0, 0, 0)",
+          [](Doc& d) {
+              make_skinned(d);
+              add_animation(d, "rotation", {0, 1}, {0, 0, 0, 1, 0, 0, 0, 0});
+          },
+          {"rotation key 1", "not a unit quaternion"});
+    t.doc("anim_long_quaternion", "a rotation key of length 2",
+          [](Doc& d) {
+              make_skinned(d);
+              add_animation(d, "rotation", {0}, {0, 0, 0, 2});
+          },
+          {"rotation key 0", "length 2"});
+    t.doc("anim_bad_path", "channel path 'colour'",
+          [](Doc& d) {
+              make_skinned(d);
+              add_animation(d, "translation", {0}, {0, 0, 0});
+              d.doc["animations"][0]["channels"][0]["target"]["path"] = "colour";
+          },
+          {"animation 0 channel 0", "'colour'"});
+    t.doc("anim_node_missing", "channel targets node 9",
+          [](Doc& d) {
+              make_skinned(d);
+              add_animation(d, "translation", {0}, {0, 0, 0});
+              d.doc["animations"][0]["channels"][0]["target"]["node"] = 9;
+          },
+          {"animation 0 channel 0", "node 9"});
+    t.doc("anim_sampler_missing", "channel uses sampler 4",
+          [](Doc& d) {
+              make_skinned(d);
+              add_animation(d, "translation", {0}, {0, 0, 0});
+              d.doc["animations"][0]["channels"][0]["sampler"] = 4;
+          },
+          {"animation 0 channel 0", "sampler 4"});
+    t.doc("anim_matrix_node", "a channel on a node with a matrix",
+          [](Doc& d) {
+              make_skinned(d);
+              d.doc["nodes"][1]["matrix"] = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1};
+              add_animation(d, "translation", {0}, {0, 0, 0});
+          },
+          {"node 1", "matrix"});
+    t.doc("anim_interpolation", "interpolation 'BEZIER'",
+          [](Doc& d) {
+              make_skinned(d);
+              add_animation(d, "translation", {0}, {0, 0, 0}, "BEZIER");
+          },
+          {"'BEZIER'"});
+    t.doc("skin_weights_zero", "a vertex whose four weights are 0",
+          [](Doc& d) {
+              make_skinned(d);
+              d.primitive()["attributes"]["WEIGHTS_0"] =
+                  d.add<float>({1, 0, 0, 0, 0, 0, 0, 0, 1, 0, 0, 0}, kFloat, "VEC4");
+          },
+          {"WEIGHTS_0 (accessor", "vertex 1", "all weights are zero"});
+    t.doc("skin_weights_nan", "a NaN weight",
+          [](Doc& d) {
+              make_skinned(d);
+              d.primitive()["attributes"]["WEIGHTS_0"] =
+                  d.add<float>({1, 0, 0, 0, std::nanf(""), 0, 0, 0, 1, 0, 0, 0}, kFloat, "VEC4");
+          },
+          {"WEIGHTS_0 (accessor", "vertex 1"});
+    t.doc("skin_weights_negative", "a weight of -1",
+          [](Doc& d) {
+              make_skinned(d);
+              d.primitive()["attributes"]["WEIGHTS_0"] =
+                  d.add<float>({1, 0, 0, 0, 2, -1, 0, 0, 1, 0, 0, 0}, kFloat, "VEC4");
+          },
+          {"WEIGHTS_0 (accessor", "vertex 1", ">= 0"});
+    t.doc("skin_joints1_alone", "JOINTS_1 without WEIGHTS_1",
+          [](Doc& d) {
+              make_skinned(d);
+              d.primitive()["attributes"]["JOINTS_1"] = d.primitive()["attributes"]["JOINTS_0"];
+          },
+          {"JOINTS_1 without WEIGHTS_1"});
+    t.doc(
+        "skin_joint_value_past_set1", "JOINTS_1 value 3 with one joint",
+        [](Doc& d) {
+            make_skinned(d);
+            d.primitive()["attributes"]["JOINTS_1"] = d.add<uint8_t>({3, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0}, kU8, "VEC4");
+            d.primitive()["attributes"]["WEIGHTS_1"] =
+                d.add<float>({1, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0}, kFloat, "VEC4");
+        },
+        {"JOINTS_1 value 3"});
+    t.doc("skin_joint_twice", "skin 0 lists node 1 twice",
+          [](Doc& d) {
+              make_skinned(d);
+              d.doc["skins"][0]["joints"] = {1, 1};
+          },
+          {"skin 0", "node 1 twice"});
+    t.doc("skin_joint_cycle", "joints 1 and 2 each other's child",
+          [](Doc& d) {
+              make_skinned(d);
+              d.doc["skins"][0]["joints"] = {1, 2};
+              d.doc["nodes"][1]["children"] = {2};
+              d.doc["nodes"].push_back({{"children", {1}}});
+              d.doc["scenes"][0]["nodes"] = {0};
+          },
+          {"cycle"});
+    t.doc("skin_huge_joint_count", "skin of 70000 joints",
+          [](Doc& d) {
+              make_skinned(d);
+              d.doc["skins"][0]["joints"] = json(std::vector<int>(70000, 1));
+          },
+          {"skin 0", "70000 joints", "limit"});
+    t.doc("skin_ibm_nan", "a NaN inverse bind matrix",
+          [](Doc& d) {
+              make_skinned(d);
+              std::vector<float> m = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1};
+              m[12] = std::nanf("");
+              d.doc["skins"][0]["inverseBindMatrices"] = d.add<float>(m, kFloat, "MAT4");
+          },
+          {"skin 0 inverse bind matrix 0", "not finite"});
     return std::move(t.cases);
 }
 
@@ -816,6 +978,36 @@ std::vector<Case> valid_cases(const std::string& shared_dir) {
         d.doc["nodes"] = {{{"mesh", 0}, {"children", {1}}},
                           {{"mesh", 0}, {"matrix", {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 2, 0, 0, 1}}}};
         add_text("seed_modes", "strip, fan, lines, two materials, two nodes", d.inline_text());
+    }
+    {
+        // Two joints, eight influences (JOINTS_1/WEIGHTS_1 with normalized unsigned short
+        // weights), a LINEAR rotation, a STEP translation, a CUBICSPLINE scale, a rigid node.
+        Doc d;
+        make_skinned(d);
+        d.primitive()["attributes"]["WEIGHTS_0"] = d.add<float>({2, 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0}, kFloat, "VEC4");
+        d.primitive()["attributes"]["JOINTS_1"] = d.add<uint16_t>({1, 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0}, kU16, "VEC4");
+        d.primitive()["attributes"]["WEIGHTS_1"] =
+            d.add<uint16_t>({65535, 0, 0, 0, 0, 0, 0, 0, 30000, 0, 0, 0}, kU16, "VEC4", true);
+        d.doc["skins"][0]["joints"] = {1, 2};
+        d.doc["nodes"][1]["children"] = {2};
+        d.doc["nodes"].push_back({{"translation", {0, 1, 0}}});
+        d.doc["nodes"].push_back({{"mesh", 0}, {"translation", {2, 0, 0}}});
+        d.doc["scenes"][0]["nodes"] = {0, 1, 3};
+        const int t2 = d.add<float>({0, 1}, kFloat, "SCALAR");
+        const int rot = d.add<float>({0, 0, 0, 1, 0, 0, 0.7071068f, 0.7071068f}, kFloat, "VEC4");
+        const int step = d.add<float>({0, 0, 0, 0, 0.5f, 0}, kFloat, "VEC3");
+        const int cubic = d.add<float>({0, 0, 0, 1, 1, 1, 1, 0, 0, 0, 0, 0, 2, 2, 2, 0, 0, 0}, kFloat, "VEC3");
+        d.doc["animations"] = {{{"name", "wave"},
+                                {"channels",
+                                 {{{"sampler", 0}, {"target", {{"node", 2}, {"path", "rotation"}}}},
+                                  {{"sampler", 1}, {"target", {{"node", 1}, {"path", "translation"}}}},
+                                  {{"sampler", 2}, {"target", {{"node", 3}, {"path", "scale"}}}}}},
+                                {"samplers",
+                                 {{{"input", t2}, {"output", rot}},
+                                  {{"input", t2}, {"output", step}, {"interpolation", "STEP"}},
+                                  {{"input", t2}, {"output", cubic}, {"interpolation", "CUBICSPLINE"}}}}}};
+        add_text("seed_animated", "a skinned, animated triangle (LINEAR, STEP, CUBICSPLINE; 8 influences)",
+                 d.inline_text());
     }
     if (shared_dir.empty()) return out;
 

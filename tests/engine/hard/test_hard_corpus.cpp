@@ -188,13 +188,22 @@ TEST_CASE("corpus: the valid seeds and the stress cases load and render a finite
         REQUIRE(c.valid);
         const fs::path scene = wc::hard::write_case(c, root / c.name);
         const auto start = std::chrono::steady_clock::now();
-        const wc::Scene s = wc::load_gltf(scene.string());
+        wc::Scene s = wc::load_gltf(scene.string());
         REQUIRE(!s.instances.empty());
         wc::Renderer renderer(s);
         wc::RenderSettings settings;
         settings.width = 32, settings.height = 24, settings.threads = 1;
         wc::Frame frame;
         renderer.render(settings, frame);
+        // Every animation before its first key, inside and past its last: still finite.
+        for (size_t a = 0; a < s.animations.size(); ++a) {
+            for (double t : {-1.0, 0.5 * (s.animations[a].start + s.animations[a].end), s.animations[a].end + 1.0}) {
+                wc::pose_scene(s, int(a), t);
+                wc::Frame posed;
+                renderer.render(settings, posed);
+                for (float x : posed.rgb) REQUIRE(std::isfinite(x));
+            }
+        }
         const double seconds = seconds_since(start);
         for (float x : frame.rgb) REQUIRE(std::isfinite(x));
         CHECK(frame.counters.triangles_in > 0);
