@@ -39,7 +39,7 @@ catch_discover_tests(wetcloth_engine_tests TEST_PREFIX "engine: ")
 # apps/: the wetcloth command line, run as a user would.
 set(WETCLOTH_APP_TESTS
   app/test_cli.cpp app/test_cli_probe.cpp app/test_cli_profile.cpp app/test_cli_reference.cpp
-  app/test_cli_regressions.cpp)
+  app/test_cli_regressions.cpp app/test_cli_animation.cpp)
 add_executable(wetcloth_app_tests main.cpp support.cpp ${WETCLOTH_APP_TESTS})
 target_link_libraries(wetcloth_app_tests PRIVATE wetcloth_engine wetcloth_options Catch2::Catch2 PkgConfig::OIIO)
 target_compile_definitions(wetcloth_app_tests PRIVATE ${WETCLOTH_TEST_DEFINITIONS})
