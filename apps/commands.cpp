@@ -6,6 +6,7 @@
 #include "engine/image/image_io.h"
 #include "engine/pipeline/pipeline.h"
 #include "engine/probe/probe.h"
+#include "engine/profile/profile.h"
 #include "engine/raster/raster.h"
 #include "engine/scene/scene.h"
 #include "wetcloth/material/noise.h"
@@ -388,10 +389,17 @@ int run_bench(const BenchOptions& o) {
     for (int i = 0; i < o.warmup; ++i) renderer.render(p.settings, frame);
     // A frame is timed as the peer times it: from its start to the finished framebuffer
     // (scene loading and file output excluded).
-    std::vector<double> ms;
+    std::vector<double> ms, pose_ms, skin_ms;
     std::vector<FrameTimings> stages;
+    PoseTimings pose;
     for (int i = 0; i < o.frames; ++i) {
         auto start = std::chrono::steady_clock::now();
+        // A posed scene is posed again in every timed frame, as an animation's frames are.
+        if (p.animation >= 0) {
+            pose = pose_scene(p.scene, p.animation, p.anim_seconds, p.settings.kernels == KernelPath::Reference);
+            pose_ms.push_back(pose.nodes_ms + pose.skinning_ms);
+            skin_ms.push_back(pose.skinning_ms);
+        }
         renderer.render(p.settings, frame);
         ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
         stages.push_back(frame.timings);
@@ -407,6 +415,15 @@ int run_bench(const BenchOptions& o) {
                 shading_mode_name(p.settings.mode), kernel_path_name(p.settings.kernels),
                 (unsigned long long)c.triangles_in, (unsigned long long)c.shaded_pixels,
                 median * 1e6 / double(std::max<uint64_t>(1, c.shaded_pixels)));
+    if (p.animation >= 0) {
+        const double pose_median = median_of(pose_ms);
+        const double skin_median = median_of(skin_ms);
+        const double per_vertex = pose.skinned_vertices ? 1e6 / double(pose.skinned_vertices) : 0.0;
+        std::printf("pose_ms=%.4f skinning_ms=%.4f skinned_vertices=%llu ns_per_skinned_vertex=%.2f "
+                    "ns_per_vertex_with_nodes=%.2f (one thread, medians)\n",
+                    pose_median, skin_median, (unsigned long long)pose.skinned_vertices, skin_median * per_vertex,
+                    pose_median * per_vertex);
+    }
     if (o.stages) {
         // Per-stage medians over the timed frames.
         auto med = [&](double FrameTimings::*field) {

@@ -28,7 +28,7 @@ TEST_CASE("info lists a character's meshes, materials, skins and animations with
     CHECK(contains(bench.out, "animations: 0"));
 }
 
-TEST_CASE("render --animation --anim-time draws the pose; animate plays the animation while t runs") {
+TEST_CASE("render --animation --anim-time draws the pose, animate plays the animation while t runs") {
     const std::string dir = scratch_dir("cli-animation");
     const std::string fox = q(shared_path("assets/Fox/Fox.gltf"));
     const std::string base = "render " + fox + " --size 96x64 --threads 2 --animation Walk";
