@@ -42,11 +42,19 @@ TEST_CASE("render --animation --anim-time draws the pose, animate plays the anim
              "--out-dir " +
              q(in_dir(dir, "seq")),
          ""},
+        {"reference " + fox + " --size 48x32 --spp 1 --animation Walk --anim-time 0.1 --out " +
+             q(in_dir(dir, "ra.png")),
+         ""},
+        {"reference " + fox + " --size 48x32 --spp 1 --animation Walk --anim-time 0.4 --out " +
+             q(in_dir(dir, "rb.png")),
+         ""},
     });
     for (const Result& x : r) {
         INFO(x.out);
         REQUIRE(x.code == 0);
     }
+    // The reference renderer ray-casts the posed meshes too.
+    CHECK(png_codes(wc::read_image_rgb(in_dir(dir, "ra.png"))) != png_codes(wc::read_image_rgb(in_dir(dir, "rb.png"))));
     const std::vector<int> a = png_codes(wc::read_image_rgb(in_dir(dir, "a.png")));
     const std::vector<int> b = png_codes(wc::read_image_rgb(in_dir(dir, "b.png")));
     const std::vector<int> c = png_codes(wc::read_image_rgb(in_dir(dir, "c.png")));
