@@ -20,6 +20,7 @@ set(WETCLOTH_TEST_DEFINITIONS
 set(WETCLOTH_ENGINE_TESTS
   engine/core/test_parallel.cpp
   engine/scene/test_texture.cpp
+  engine/scene/test_pose.cpp
   engine/gltf/test_gltf_loader.cpp
   engine/raster/test_raster.cpp engine/raster/test_setup_kernels.cpp engine/raster/test_tile_kernels.cpp
   engine/pipeline/test_render.cpp engine/pipeline/test_quality_render.cpp
@@ -39,7 +40,7 @@ catch_discover_tests(wetcloth_engine_tests TEST_PREFIX "engine: ")
 # apps/: the wetcloth command line, run as a user would.
 set(WETCLOTH_APP_TESTS
   app/test_cli.cpp app/test_cli_probe.cpp app/test_cli_profile.cpp app/test_cli_reference.cpp
-  app/test_cli_regressions.cpp)
+  app/test_cli_regressions.cpp app/test_cli_animation.cpp)
 add_executable(wetcloth_app_tests main.cpp support.cpp ${WETCLOTH_APP_TESTS})
 target_link_libraries(wetcloth_app_tests PRIVATE wetcloth_engine wetcloth_options Catch2::Catch2 PkgConfig::OIIO)
 target_compile_definitions(wetcloth_app_tests PRIVATE ${WETCLOTH_TEST_DEFINITIONS})

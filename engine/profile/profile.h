@@ -12,6 +12,7 @@
 #include "engine/pipeline/pipeline.h"
 #include "engine/scene/scene.h"
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -39,6 +40,10 @@ struct ProfileRequest {
     // Probe mode: the probes and each instance's probe (Renderer::set_probes); empty: none.
     std::vector<ProbeView> probes;
     std::vector<int> instance_probe;
+    // >= 0: every frame first poses the scene at this animation's `anim_seconds` (pose_scene),
+    // timed as the stage "skinning", before the renderer's stages.
+    int animation = -1;
+    double anim_seconds = 0.0;
 };
 
 struct ProfileResult {
@@ -54,6 +59,7 @@ struct ProfileResult {
     double srgb_ms = 0.0;            // its sRGB conversion
     bool shade_split = false;        // the pipeline filled FrameProfile's shading parts
     bool static_per_vertex = false;  // the static term came from the vertices (one 3D sample a pixel)
+    uint64_t skinned_vertices = 0;   // per frame, when the request poses an animation
     FrameProfile profile;            // the last frame's blocks, time_ns the per-block median
 };
 
