@@ -119,8 +119,8 @@ struct LineParser {
         } else if (kind == "resize") {
             SDL_Event e{};
             e.type = script_resize_event();
-            e.user.code = int(integer("W", 1, 8192));
-            e.user.data1 = reinterpret_cast<void*>(intptr_t(integer("H", 1, 8192)));
+            const int w = int(integer("W", 1, 8192)), h = int(integer("H", 1, 8192));
+            e.user.code = w * kResizeCodeBase + h;
             out.push_back(e);
         } else if (kind == "close") {
             SDL_Event e{};

@@ -28,8 +28,9 @@ struct ScriptEvent {
     std::vector<SDL_Event> events;  // what it pushes, in order (window ids filled when pushed)
 };
 
-// The event type of a scripted resize (an SDL user event: code = width, data1 = height).
+// The event type of a scripted resize: an SDL user event, code = width x kResizeCodeBase + height.
 uint32_t script_resize_event();
+inline constexpr int kResizeCodeBase = 16384;
 
 // Parses a script; wc::Error("FILE line N: ...") on any malformed line. Needs SDL's video
 // subsystem (its key names).

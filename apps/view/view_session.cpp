@@ -246,7 +246,7 @@ void ViewSession::handle_events() {
                 (w != p_.settings.width || h != p_.settings.height))
                 resize_frame(w, h);
         } else if (e.type == script_resize_event()) {
-            SDL_SetWindowSize(window_.get(), e.user.code, int(reinterpret_cast<intptr_t>(e.user.data1)));
+            SDL_SetWindowSize(window_.get(), e.user.code / kResizeCodeBase, e.user.code % kResizeCodeBase);
         } else if (e.type == SDL_KEYDOWN) {
             handle_key(e.key);
         } else {
