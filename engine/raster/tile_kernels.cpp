@@ -33,34 +33,37 @@ HWY_INLINE uint64_t mask_bits(D d, M m) {
     return n >= 64 ? bits : bits & ((uint64_t(1) << n) - 1);
 }
 
-// A triangle's depth plane and id, broadcast once for all its vectors.
-template <class DF>
+// A triangle's depth plane and id. Scalars, broadcast where used (the broadcasts are loop
+// invariants of the inlined loops): SVE vectors are sizeless and cannot be struct members.
 struct DepthPlane {
-    hn::Vec<DF> z0, z_dx, z_dy, minus_one, id;
-    DepthPlane(DF df, const SetupTriangle& tri, uint32_t triangle_id)
-        : z0(hn::Set(df, tri.z0)),
-          z_dx(hn::Set(df, tri.z_dx)),
-          z_dy(hn::Set(df, tri.z_dy)),
-          minus_one(hn::Set(df, -1.0f)),
-          id(hn::BitCast(df, hn::Set(hn::RebindToSigned<DF>(), int32_t(triangle_id)))) {}
+    float z0, z_dx, z_dy;
+    int32_t id;
 };
+
+// One of the three edges' per-lane steps (SVE vectors cannot be array elements either).
+template <class V>
+HWY_INLINE V EdgeStep(int k, V step0, V step1, V step2) {
+    if (k == 0) return step0;
+    return k == 1 ? step1 : step2;
+}
 
 // The end of both raster paths for one vector of a block (pixels j ..): counts the covered
 // lanes `m`, then the depth test (LESS, z >= -1) at z = (z0 + z_dx fx) + z_dy fy, fx and fy the
 // lanes' offsets from the triangle's corner, stores depth and id where it passes.
 template <class DI, class DF>
-HWY_INLINE void DepthTestVector(DI di, DF df, const DepthPlane<DF>& plane, hn::Mask<DI> m, hn::Vec<DI> fx_int,
+HWY_INLINE void DepthTestVector(DI di, DF df, const DepthPlane& plane, hn::Mask<DI> m, hn::Vec<DI> fx_int,
                                 hn::Vec<DI> fy_int, float* dblock, float* iblock, size_t j, int block,
                                 RasterCounts& counts) {
     const size_t covered = hn::CountTrue(di, m);
     counts.covered += covered;
     if (counts.block_covered) counts.block_covered[block] += uint32_t(covered);
     const auto fx = hn::ConvertTo(df, fx_int), fy = hn::ConvertTo(df, fy_int);
-    const auto z = hn::Add(hn::Add(plane.z0, hn::Mul(plane.z_dx, fx)), hn::Mul(plane.z_dy, fy));
+    const auto z = hn::Add(hn::Add(hn::Set(df, plane.z0), hn::Mul(hn::Set(df, plane.z_dx), fx)),
+                           hn::Mul(hn::Set(df, plane.z_dy), fy));
     const auto old = hn::LoadU(df, dblock + j);
-    const auto pass = hn::And(hn::RebindMask(df, m), hn::And(hn::Lt(z, old), hn::Ge(z, plane.minus_one)));
+    const auto pass = hn::And(hn::RebindMask(df, m), hn::And(hn::Lt(z, old), hn::Ge(z, hn::Set(df, -1.0f))));
     hn::StoreU(hn::IfThenElse(pass, z, old), df, dblock + j);
-    hn::StoreU(hn::IfThenElse(pass, plane.id, hn::LoadU(df, iblock + j)), df, iblock + j);
+    hn::StoreU(hn::IfThenElse(pass, hn::BitCast(df, hn::Set(di, plane.id)), hn::LoadU(df, iblock + j)), df, iblock + j);
 }
 
 HWY_INLINE void RasterTriangle(const SetupTriangle& tri, uint32_t id, const TileRegion& tile, float* depth,
@@ -72,16 +75,16 @@ HWY_INLINE void RasterTriangle(const SetupTriangle& tri, uint32_t id, const Tile
     if (lb.empty()) return;
     const auto iota = hn::Iota(di, 0);
     const auto seven = hn::Set(di, 7);
-    const DepthPlane<hn::ScalableTag<float>> plane(df, tri, id);
+    const DepthPlane plane{tri.z0, tri.z_dx, tri.z_dy, int32_t(id)};
     constexpr int64_t kInt32Safe = int64_t(1) << 27;  // 14 steps of this stay inside int32
     // Per edge, a x + b y at each lane's column and row within its vector; a vector starting at
     // block pixel j adds a (j & 7) + b (j >> 3) (j & 7 is 0 for 8+ lanes, so columns stay < 8).
     const auto lane_col = hn::And(iota, seven), lane_row = hn::ShiftRight<3>(iota);
-    hn::Vec<decltype(di)> step[3];
-    for (int k = 0; k < 3; ++k)
-        step[k] =
-            hn::Add(hn::Mul(hn::Set(di, int32_t(std::clamp<int64_t>(tri.a[k], -kInt32Safe, kInt32Safe))), lane_col),
-                    hn::Mul(hn::Set(di, int32_t(std::clamp<int64_t>(tri.b[k], -kInt32Safe, kInt32Safe))), lane_row));
+    const auto edge_step = [&](int k) {
+        return hn::Add(hn::Mul(hn::Set(di, int32_t(std::clamp<int64_t>(tri.a[k], -kInt32Safe, kInt32Safe))), lane_col),
+                       hn::Mul(hn::Set(di, int32_t(std::clamp<int64_t>(tri.b[k], -kInt32Safe, kInt32Safe))), lane_row));
+    };
+    const auto step0 = edge_step(0), step1 = edge_step(1), step2 = edge_step(2);
     // A small triangle (every edge at most 16 pixels along x and y: the bench cloth's are ~3)
     // has |E| < 2^26 anywhere in the blocks it touches, so each block evaluates all three edges
     // per pixel in int32 without the per-edge accept / reject classification, whose branches
@@ -118,7 +121,8 @@ HWY_INLINE void RasterTriangle(const SetupTriangle& tri, uint32_t id, const Tile
                     for (int k = 0; k < 3; ++k) {
                         const int32_t start =
                             e0[k] + int32_t(tri.a[k]) * int32_t(j & 7) + int32_t(tri.b[k]) * int32_t(j >> 3);
-                        m = hn::And(m, hn::Gt(hn::Add(hn::Set(di, start), step[k]), hn::Set(di, -1)));
+                        m = hn::And(
+                            m, hn::Gt(hn::Add(hn::Set(di, start), EdgeStep(k, step0, step1, step2)), hn::Set(di, -1)));
                     }
                     DepthTestVector(di, df, plane, m, hn::Add(ox, col), hn::Add(oy, row), dblock, iblock, j, block,
                                     counts);
@@ -171,7 +175,7 @@ HWY_INLINE void RasterTriangle(const SetupTriangle& tri, uint32_t id, const Tile
                     for (int k = 0; k < 3; ++k) {
                         if (!partial[k]) continue;
                         const int64_t start = e0[k] + tri.a[k] * int64_t(j & 7) + tri.b[k] * int64_t(j >> 3);
-                        const auto e = hn::Add(hn::Set(di, int32_t(start)), step[k]);
+                        const auto e = hn::Add(hn::Set(di, int32_t(start)), EdgeStep(k, step0, step1, step2));
                         m = hn::And(m, hn::Gt(e, hn::Set(di, -1)));
                     }
                 }
