@@ -34,7 +34,30 @@ set(CMAKE_FIND_ROOT_PATH_MODE_INCLUDE ONLY)
 set(CMAKE_FIND_ROOT_PATH_MODE_PACKAGE ONLY)
 
 # pkg-config: the arm64 .pc files and the architecture-independent ones, not the host's.
-set(ENV{PKG_CONFIG_LIBDIR} /usr/lib/${WETCLOTH_CROSS_TRIPLE}/pkgconfig:/usr/share/pkgconfig)
+set(_wc_pkg_config_libdir /usr/lib/${WETCLOTH_CROSS_TRIPLE}/pkgconfig:/usr/share/pkgconfig)
+
+# The private sysroot of tests/arm64/install.sh: the arm64 packages that cannot be installed
+# beside the host's (OpenImageIO and the GDAL it reaches through OpenCV's codecs), unpacked
+# there. Searched before the rest; its library folders are the executables' run path (so they
+# run under qemu as they are) and the linker's -rpath-link (for the libraries those need).
+if(NOT DEFINED WETCLOTH_ARM64_SYSROOT)
+  set(WETCLOTH_ARM64_SYSROOT "$ENV{WETCLOTH_ARM64_SYSROOT}")
+endif()
+if(WETCLOTH_ARM64_SYSROOT STREQUAL "")
+  get_filename_component(WETCLOTH_ARM64_SYSROOT ${CMAKE_CURRENT_LIST_DIR}/../build/arm64-sysroot ABSOLUTE)
+endif()
+if(IS_DIRECTORY ${WETCLOTH_ARM64_SYSROOT}/usr)
+  list(PREPEND CMAKE_FIND_ROOT_PATH ${WETCLOTH_ARM64_SYSROOT})
+  set(_wc_pkg_config_libdir ${WETCLOTH_ARM64_SYSROOT}/usr/lib/${WETCLOTH_CROSS_TRIPLE}/pkgconfig:${_wc_pkg_config_libdir})
+  set(_wc_private_libs ${WETCLOTH_ARM64_SYSROOT}/usr/lib/${WETCLOTH_CROSS_TRIPLE} ${WETCLOTH_ARM64_SYSROOT}/usr/lib)
+  set(CMAKE_BUILD_RPATH ${_wc_private_libs})
+  list(JOIN _wc_private_libs ":" _wc_rpath_link)
+  # An old-style RPATH (--disable-new-dtags): a RUNPATH would serve the executable's own
+  # libraries only, not OpenImageIO's OpenCV and GDAL.
+  set(CMAKE_EXE_LINKER_FLAGS_INIT "-Wl,-rpath-link,${_wc_rpath_link} -Wl,--disable-new-dtags")
+  set(CMAKE_SHARED_LINKER_FLAGS_INIT "-Wl,-rpath-link,${_wc_rpath_link} -Wl,--disable-new-dtags")
+endif()
+set(ENV{PKG_CONFIG_LIBDIR} ${_wc_pkg_config_libdir})
 set(ENV{PKG_CONFIG_SYSROOT_DIR} "")
 
 # Run target executables under user-mode emulation; -L gives qemu the arm64 loader and libs.

@@ -11,10 +11,25 @@ add_executable(wetcloth_material_tests main.cpp ${WETCLOTH_MATERIAL_TESTS})
 target_link_libraries(wetcloth_material_tests PRIVATE wetcloth_material wetcloth_options Catch2::Catch2)
 catch_discover_tests(wetcloth_material_tests TEST_PREFIX "material: ")
 
+# What the material computes (targets, reference values, bit hashes), compared across
+# architectures by tests/arm64/test-arm64.sh.
+add_executable(wetcloth_material_digest arm64/material_digest.cpp)
+target_link_libraries(wetcloth_material_digest PRIVATE wetcloth_material wetcloth_options)
+
+# The tests run the app as a user would; in a cross build (tests/arm64/) through the emulator,
+# by a wrapper script, since the host cannot run the target's executables directly.
+set(WETCLOTH_TEST_APP "$<TARGET_FILE:wetcloth>")
+if(CMAKE_CROSSCOMPILING AND CMAKE_CROSSCOMPILING_EMULATOR)
+  list(JOIN CMAKE_CROSSCOMPILING_EMULATOR " " _wc_emulator)
+  file(GENERATE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/wetcloth-emulated
+    CONTENT "#!/bin/sh\nexec ${_wc_emulator} '$<TARGET_FILE:wetcloth>' \"$@\"\n"
+    FILE_PERMISSIONS OWNER_READ OWNER_WRITE OWNER_EXECUTE GROUP_READ GROUP_EXECUTE WORLD_READ WORLD_EXECUTE)
+  set(WETCLOTH_TEST_APP ${CMAKE_CURRENT_BINARY_DIR}/wetcloth-emulated)
+endif()
 set(WETCLOTH_TEST_DEFINITIONS
   WETCLOTH_SHARED_DIR="${WETCLOTH_SHARED_DIR}"
   WETCLOTH_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
-  WETCLOTH_APP_PATH="$<TARGET_FILE:wetcloth>")
+  WETCLOTH_APP_PATH="${WETCLOTH_TEST_APP}")
 
 # engine/: one folder per stage, as engine/ is laid out.
 set(WETCLOTH_ENGINE_TESTS
