@@ -91,7 +91,10 @@ HWY_INLINE VF Lerp(VF t, VF a, VF b) {
 // floor(x) as a 32-bit lattice index, keeping only its value mod 256 meaningful: exact for
 // |x| < 2^31; beyond that x is a multiple of 256 (its ulp is >= 256), so any result that is
 // 0 mod 256 is right, and x86's cvtt returns 0x80000000 (also for NaN). The reference reaches
-// the same index through fmod(x, 256) for |x| >= 2^24.
+// the same index through fmod(x, 256) for |x| >= 2^24. On x86 the bare cvtt is taken raw:
+// Highway 1.0.3 has no conversion without its saturation fix-up (three more instructions),
+// and the portable form below (that conversion, then zeroing) makes noise3 about 8% and the
+// mask slice about 18% slower on AVX-512 (docs/porting.md, "Float-to-int conversion").
 #if HWY_ARCH_X86
 template <size_t N>
 HWY_INLINE hn::Vec128<int32_t, N> FloorIndex(hn::Vec128<float, N> fl) {
