@@ -271,7 +271,7 @@ std::string ViewSession::verdict_line() const {
     const SimdTarget target = active_simd_target();
     run.simd_target = target.name;
     run.simd_bits = target.vector_bits;
-    run.stages = frame_stages(frame_, last_.srgb);
+    run.stages = frame_stages(frame_, 0.0);  // the 8-bit encoding is inside the tiles' time
     const DeviceVerdict v = judge_device(*device_, run, host_ghz_, host_core_count());
     return device_->name + ": " + fixed(v.cycles_per_pixel, 1) + " of " + fixed(v.budget_cycles_per_pixel, 1) +
            " cycles/px, " + (v.fits ? "FITS" : "OVER BUDGET") + ", cut first: " + v.cut_first;
@@ -292,7 +292,7 @@ std::vector<std::string> ViewSession::hud_lines() const {
                     (s.quality.fast_smith ? "on" : "off") + "  wet-rate " + std::to_string(s.wet_shading_rate) +
                     "  static-per-vertex " + (s.static_per_vertex ? "on" : "off"));
     std::string stages = "ms:";
-    for (const StageCost& st : frame_stages(frame_, last_.srgb)) {
+    for (const StageCost& st : frame_stages(frame_, 0.0)) {
         if (st.wall_ms <= 0.0 && st.name != "other") continue;
         std::string item = " " + st.name + " " + fixed(st.wall_ms, 2);
         if (stages.size() + item.size() > 64) {
@@ -316,10 +316,12 @@ void ViewSession::draw_and_present() {
     s.profile = controls_.cost;
     p_.scene.camera = camera_.moved() ? camera_.camera() : scene_camera_;
     auto start = Clock::now();
-    frame_renderer_.render(s, frame_);
+    // The tiles write the finished 8-bit frame (render_srgb8): no float framebuffer, no
+    // conversion pass. It is copied because the overlays draw into it.
+    const std::vector<uint8_t>& tile_bytes = frame_renderer_.render_srgb8(s, frame_);
     last_.render = ms_since(start);
     start = Clock::now();
-    srgb_ = frame_to_srgb8(frame_);
+    srgb_.assign(tile_bytes.begin(), tile_bytes.end());
     last_.srgb = ms_since(start);
     start = Clock::now();
     const Rgb8View view{srgb_.data(), frame_.width, frame_.height};
