@@ -1,9 +1,9 @@
 // The batch setup across triangles against the per-triangle setup, on every SIMD target this
 // machine runs: the same triangles kept, and the same bits in every field.
 #include "engine/raster/setup_kernels.h"
+#include "tests/simd_targets.h"
 
 #include <catch2/catch.hpp>
-#include <hwy/targets.h>
 
 #include <cstring>
 #include <random>
@@ -68,9 +68,8 @@ TEST_CASE("batch setup keeps and sets up triangles as the per-triangle setup, on
             std::vector<wc::SetupTriangle> expected(batch.count);
             std::vector<uint8_t> expected_kept(batch.count);
             wc::setup_projected_batch_reference(batch, width, height, expected.data(), expected_kept.data());
-            for (int64_t target : hwy::SupportedAndGeneratedTargets()) {
-                hwy::SetSupportedTargetsForTest(target);
-                INFO("target " << hwy::TargetName(target) << " triangles " << first << "..");
+            wc::test::for_each_target([&](const char*) {
+                INFO("triangles " << first << "..");
                 std::vector<wc::SetupTriangle> got(batch.count);
                 std::vector<uint8_t> got_kept(batch.count, 7);
                 wc::setup_projected_batch_simd(batch, width, height, got.data(), got_kept.data());
@@ -78,8 +77,7 @@ TEST_CASE("batch setup keeps and sets up triangles as the per-triangle setup, on
                     REQUIRE(got_kept[k] == expected_kept[k]);
                     if (expected_kept[k]) REQUIRE(same_setup(got[k], expected[k]));
                 }
-            }
-            hwy::SetSupportedTargetsForTest(0);
+            });
             for (uint32_t k = 0; k < batch.count; ++k) (expected_kept[k] ? kept_total : culled_total) += 1;
             first += batch.count;
         }

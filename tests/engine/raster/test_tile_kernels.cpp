@@ -5,11 +5,11 @@
 #include "engine/pipeline/pipeline.h"
 #include "engine/scene/scene.h"
 #include "engine/raster/tile_kernels.h"
+#include "tests/simd_targets.h"
 #include "tests/support.h"
 #include "wetcloth/material/colour.h"
 
 #include <catch2/catch.hpp>
-#include <hwy/targets.h>
 
 #include <cstring>
 #include <limits>
@@ -18,19 +18,7 @@
 
 namespace {
 
-// Runs `body` once per SIMD target the CPU supports and this build compiled, with dispatch
-// restricted to that target.
-template <class Body>
-void for_each_target(Body body) {
-    std::vector<int64_t> targets = hwy::SupportedAndGeneratedTargets();
-    REQUIRE(!targets.empty());
-    for (int64_t target : targets) {
-        hwy::SetSupportedTargetsForTest(target);
-        INFO("target " << hwy::TargetName(target));
-        body(hwy::TargetName(target));
-    }
-    hwy::SetSupportedTargetsForTest(0);
-}
+using wc::test::for_each_target;
 
 struct RandomTriangles {
     std::vector<wc::SetupTriangle> setup;

@@ -7,10 +7,10 @@
 #include "engine/scene/scene.h"
 #include "engine/scene/skinning.h"
 #include "tests/hard/corpus.h"
+#include "tests/simd_targets.h"
 #include "tests/support.h"
 
 #include <catch2/catch.hpp>
-#include <hwy/targets.h>
 #include <nlohmann/json.hpp>
 
 #include <glm/gtc/matrix_transform.hpp>
@@ -30,17 +30,7 @@ namespace {
 namespace fs = std::filesystem;
 using json = nlohmann::json;
 
-template <class Body>
-void for_each_target(Body body) {
-    std::vector<int64_t> targets = hwy::SupportedAndGeneratedTargets();
-    REQUIRE(!targets.empty());
-    for (int64_t target : targets) {
-        hwy::SetSupportedTargetsForTest(target);
-        INFO("target " << hwy::TargetName(target));
-        body();
-    }
-    hwy::SetSupportedTargetsForTest(0);
-}
+using wc::test::for_each_target;
 
 // Random skinning input: `joints` joint matrices (some mirrored, one singular, one with a huge
 // entry), `influences` per vertex with weights summing to about 1, unit-ish normals (some zero).
@@ -94,7 +84,7 @@ TEST_CASE("skinning: the SIMD kernel equals its scalar reference bit for bit on 
             const wc::SkinningInput in = s.input(influences, count);
             std::vector<float> ref_p(3 * count + 1), ref_n(3 * count + 1);
             wc::skin_vertices_reference(in, 0, count, ref_p.data(), ref_n.data());
-            for_each_target([&] {
+            for_each_target([&](const char*) {
                 INFO("influences " << influences << " count " << count);
                 for (size_t begin : {size_t(0), size_t(count > 3 ? 3 : 0)}) {
                     std::vector<float> p(3 * count + 1, -7.0f), n(3 * count + 1, -7.0f);
