@@ -60,7 +60,15 @@ endif()
 set(ENV{PKG_CONFIG_LIBDIR} ${_wc_pkg_config_libdir})
 set(ENV{PKG_CONFIG_SYSROOT_DIR} "")
 
-# Run target executables under user-mode emulation; -L gives qemu the arm64 loader and libs.
+# Run target executables under user-mode emulation. "-L /": the loader and every library come
+# from the arm64 multiarch packages (libc6:arm64 and the rest, /lib/aarch64-linux-gnu), one
+# glibc build. Not "-L /usr/aarch64-linux-gnu": its loader is libc6-arm64-cross's (2.36-8 here),
+# while the libraries, libc.so.6 included, are still found in /lib/aarch64-linux-gnu through the
+# host's ld.so.cache (which lists the multiarch arm64 folders): that loader with
+# libc6:arm64's libc.so.6 (2.36-9+deb12u15) spins for ever, without a system call, inside
+# libc in liblog4cplus's initializer, before main (log4cplus is pulled in by OpenImageIO ->
+# OpenVDB). A hello world linked to log4cplus alone hangs the same way; it runs with "-L /",
+# and with the cross loader when LD_LIBRARY_PATH gives it the cross libc too (a matched pair).
 if(NOT DEFINED WETCLOTH_QEMU_CPU)
   set(WETCLOTH_QEMU_CPU "$ENV{WETCLOTH_QEMU_CPU}")
 endif()
@@ -71,4 +79,4 @@ find_program(WETCLOTH_QEMU_AARCH64 NAMES qemu-aarch64 qemu-aarch64-static)
 if(NOT WETCLOTH_QEMU_AARCH64)
   set(WETCLOTH_QEMU_AARCH64 qemu-aarch64)
 endif()
-set(CMAKE_CROSSCOMPILING_EMULATOR ${WETCLOTH_QEMU_AARCH64} -cpu ${WETCLOTH_QEMU_CPU} -L /usr/${WETCLOTH_CROSS_TRIPLE})
+set(CMAKE_CROSSCOMPILING_EMULATOR ${WETCLOTH_QEMU_AARCH64} -cpu ${WETCLOTH_QEMU_CPU} -L /)

@@ -15,6 +15,10 @@ catch_discover_tests(wetcloth_material_tests TEST_PREFIX "material: ")
 # architectures by tests/arm64/test-arm64.sh.
 add_executable(wetcloth_material_digest arm64/material_digest.cpp)
 target_link_libraries(wetcloth_material_digest PRIVATE wetcloth_material wetcloth_options)
+# The bits of decoded image files (a render's EXR and PNG), compared across architectures by
+# tests/arm64/test-arm64.sh with tests/arm64/render-x86_64.txt.
+add_executable(wetcloth_image_digest arm64/image_digest.cpp)
+target_link_libraries(wetcloth_image_digest PRIVATE wetcloth_engine wetcloth_options)
 
 # The tests run the app as a user would; in a cross build (tests/arm64/) through the emulator,
 # by a wrapper script, since the host cannot run the target's executables directly.

@@ -27,42 +27,54 @@ struct alignas(64) SetupInputs {
     double x[3][SetupLanes::kMax], y[3][SetupLanes::kMax], z[3][SetupLanes::kMax], cull[SetupLanes::kMax];
 };
 
-// The edges of setup_core: edge k opposite vertex k, negated for front faces, with the top-left
-// rule folded into c (a left edge has a > 0, a top edge a == 0 and b > 0).
+// Edge k of setup_core, opposite vertex k (from vertex i = k + 1 to j = k + 2, mod 3), negated
+// for front faces, with the top-left rule folded into c (a left edge has a > 0, a top edge
+// a == 0 and b > 0). The vertices come as separate vectors, not arrays: SVE vectors are
+// sizeless and cannot be array elements (docs/porting.md, "Highway on Arm").
 template <class D, class V>
-HWY_INLINE void SetupEdges(D d, const V* X, const V* Y, V sign, SetupLanes& out) {
+HWY_INLINE void SetupEdge(D d, int k, V xi, V yi, V xj, V yj, V sign, SetupLanes& out) {
     const double kOne = double(kSubpixelOne), kHalf = 0.5 * kSubpixelOne;
-    for (int k = 0; k < 3; ++k) {
-        const int i = (k + 1) % 3, j = (k + 2) % 3;
-        const V a = hn::Mul(sign, hn::Sub(Y[i], Y[j]));
-        const V b = hn::Mul(sign, hn::Sub(X[j], X[i]));
-        const V c = hn::Mul(sign, hn::Sub(hn::Mul(X[i], Y[j]), hn::Mul(X[j], Y[i])));
-        const auto zero = hn::Zero(d);
-        const auto top_left = hn::Or(hn::Gt(a, zero), hn::And(hn::Eq(a, zero), hn::Gt(b, zero)));
-        hn::Store(hn::Mul(a, hn::Set(d, kOne)), d, out.a[k]);
-        hn::Store(hn::Mul(b, hn::Set(d, kOne)), d, out.b[k]);
-        const V bias = hn::IfThenZeroElse(top_left, hn::Set(d, 1.0));
-        hn::Store(hn::Sub(hn::Add(c, hn::Mul(hn::Add(a, b), hn::Set(d, kHalf))), bias), d, out.c[k]);
-    }
+    const V a = hn::Mul(sign, hn::Sub(yi, yj));
+    const V b = hn::Mul(sign, hn::Sub(xj, xi));
+    const V c = hn::Mul(sign, hn::Sub(hn::Mul(xi, yj), hn::Mul(xj, yi)));
+    const auto zero = hn::Zero(d);
+    const auto top_left = hn::Or(hn::Gt(a, zero), hn::And(hn::Eq(a, zero), hn::Gt(b, zero)));
+    hn::Store(hn::Mul(a, hn::Set(d, kOne)), d, out.a[k]);
+    hn::Store(hn::Mul(b, hn::Set(d, kOne)), d, out.b[k]);
+    const V bias = hn::IfThenZeroElse(top_left, hn::Set(d, 1.0));
+    hn::Store(hn::Sub(hn::Add(c, hn::Mul(hn::Add(a, b), hn::Set(d, kHalf))), bias), d, out.c[k]);
+}
+
+// Barycentric k (k = 1, 2; i = k + 1, j = k + 2, mod 3) at the bounds corner (cx, cy) and its
+// steps per pixel: lambda_k = E_k / area.
+template <class D, class V>
+HWY_INLINE void SetupBarycentric(D d, int k, V xi, V yi, V xj, V yj, V cx, V cy, V inv_area, V& l0, V& ldx, V& ldy,
+                                 SetupLanes& out) {
+    const double kOne = double(kSubpixelOne);
+    const V a = hn::Sub(yi, yj), b = hn::Sub(xj, xi);
+    l0 = hn::Mul(hn::Add(hn::Mul(a, hn::Sub(cx, xi)), hn::Mul(b, hn::Sub(cy, yi))), inv_area);
+    ldx = hn::Mul(hn::Mul(a, hn::Set(d, kOne)), inv_area);
+    ldy = hn::Mul(hn::Mul(b, hn::Set(d, kOne)), inv_area);
+    hn::Store(l0, d, out.l0[k]), hn::Store(ldx, d, out.ldx[k]), hn::Store(ldy, d, out.ldy[k]);
 }
 
 // Culls, bounds, edges and planes of one vector of triangles.
 template <class D>
 HWY_INLINE void SetupVector(D d, const SetupInputs& in, double width, double height, SetupLanes& out) {
     using V = hn::Vec<D>;
-    V X[3], Y[3], Z[3];
-    for (int i = 0; i < 3; ++i) X[i] = hn::Load(d, in.x[i]), Y[i] = hn::Load(d, in.y[i]), Z[i] = hn::Load(d, in.z[i]);
+    const V X0 = hn::Load(d, in.x[0]), X1 = hn::Load(d, in.x[1]), X2 = hn::Load(d, in.x[2]);
+    const V Y0 = hn::Load(d, in.y[0]), Y1 = hn::Load(d, in.y[1]), Y2 = hn::Load(d, in.y[2]);
+    const V Z0 = hn::Load(d, in.z[0]), Z1 = hn::Load(d, in.z[1]), Z2 = hn::Load(d, in.z[2]);
     const auto zero = hn::Zero(d), one = hn::Set(d, 1.0);
     // Twice the signed area in y-down screen space: negative for glTF/GL front faces (CCW).
-    const V area2 =
-        hn::Sub(hn::Mul(hn::Sub(X[1], X[0]), hn::Sub(Y[2], Y[0])), hn::Mul(hn::Sub(X[2], X[0]), hn::Sub(Y[1], Y[0])));
+    const V area2 = hn::Sub(hn::Mul(hn::Sub(X1, X0), hn::Sub(Y2, Y0)), hn::Mul(hn::Sub(X2, X0), hn::Sub(Y1, Y0)));
     const auto back = hn::Gt(area2, zero);
     auto keep = hn::AndNot(hn::And(back, hn::Gt(hn::Load(d, in.cull), zero)), hn::Ne(area2, zero));
     // Pixel p is a candidate when its centre p*256 + 128 lies in the fixed-point bounds; the
     // scaling by 1/256 is exact, so floor and ceil give setup_core's integer divisions.
     const auto half = hn::Set(d, 0.5 * kSubpixelOne), inv_one = hn::Set(d, 1.0 / kSubpixelOne);
-    const V min_x = hn::Min(hn::Min(X[0], X[1]), X[2]), max_x = hn::Max(hn::Max(X[0], X[1]), X[2]);
-    const V min_y = hn::Min(hn::Min(Y[0], Y[1]), Y[2]), max_y = hn::Max(hn::Max(Y[0], Y[1]), Y[2]);
+    const V min_x = hn::Min(hn::Min(X0, X1), X2), max_x = hn::Max(hn::Max(X0, X1), X2);
+    const V min_y = hn::Min(hn::Min(Y0, Y1), Y2), max_y = hn::Max(hn::Max(Y0, Y1), Y2);
     const V bx0 = hn::Max(zero, hn::Ceil(hn::Mul(hn::Sub(min_x, half), inv_one)));
     const V by0 = hn::Max(zero, hn::Ceil(hn::Mul(hn::Sub(min_y, half), inv_one)));
     const V bx1 = hn::Min(hn::Set(d, width - 1), hn::Floor(hn::Mul(hn::Sub(max_x, half), inv_one)));
@@ -72,24 +84,21 @@ HWY_INLINE void SetupVector(D d, const SetupInputs& in, double width, double hei
     hn::Store(hn::IfThenElseZero(back, one), d, out.back);
     hn::Store(bx0, d, out.bounds[0]), hn::Store(by0, d, out.bounds[1]);
     hn::Store(bx1, d, out.bounds[2]), hn::Store(by1, d, out.bounds[3]);
-    SetupEdges(d, X, Y, hn::IfThenElse(back, one, hn::Neg(one)), out);
+    const V sign = hn::IfThenElse(back, one, hn::Neg(one));
+    SetupEdge(d, 0, X1, Y1, X2, Y2, sign, out);
+    SetupEdge(d, 1, X2, Y2, X0, Y0, sign, out);
+    SetupEdge(d, 2, X0, Y0, X1, Y1, sign, out);
     // Affine barycentrics and depth relative to the bounds corner (lambda_k = E_k / area).
     const double kOne = double(kSubpixelOne);
     const V inv_area = hn::Div(one, area2);
     const V cx = hn::Add(hn::Mul(bx0, hn::Set(d, kOne)), half), cy = hn::Add(hn::Mul(by0, hn::Set(d, kOne)), half);
-    V l0[3], ldx[3], ldy[3];
-    for (int k = 1; k < 3; ++k) {
-        const int i = (k + 1) % 3, j = (k + 2) % 3;
-        const V a = hn::Sub(Y[i], Y[j]), b = hn::Sub(X[j], X[i]);
-        l0[k] = hn::Mul(hn::Add(hn::Mul(a, hn::Sub(cx, X[i])), hn::Mul(b, hn::Sub(cy, Y[i]))), inv_area);
-        ldx[k] = hn::Mul(hn::Mul(a, hn::Set(d, kOne)), inv_area);
-        ldy[k] = hn::Mul(hn::Mul(b, hn::Set(d, kOne)), inv_area);
-        hn::Store(l0[k], d, out.l0[k]), hn::Store(ldx[k], d, out.ldx[k]), hn::Store(ldy[k], d, out.ldy[k]);
-    }
-    const V dz1 = hn::Sub(Z[1], Z[0]), dz2 = hn::Sub(Z[2], Z[0]);
-    hn::Store(hn::Add(hn::Add(Z[0], hn::Mul(l0[1], dz1)), hn::Mul(l0[2], dz2)), d, out.z0);
-    hn::Store(hn::Add(hn::Mul(ldx[1], dz1), hn::Mul(ldx[2], dz2)), d, out.z_dx);
-    hn::Store(hn::Add(hn::Mul(ldy[1], dz1), hn::Mul(ldy[2], dz2)), d, out.z_dy);
+    V l01, ldx1, ldy1, l02, ldx2, ldy2;
+    SetupBarycentric(d, 1, X2, Y2, X0, Y0, cx, cy, inv_area, l01, ldx1, ldy1, out);
+    SetupBarycentric(d, 2, X0, Y0, X1, Y1, cx, cy, inv_area, l02, ldx2, ldy2, out);
+    const V dz1 = hn::Sub(Z1, Z0), dz2 = hn::Sub(Z2, Z0);
+    hn::Store(hn::Add(hn::Add(Z0, hn::Mul(l01, dz1)), hn::Mul(l02, dz2)), d, out.z0);
+    hn::Store(hn::Add(hn::Mul(ldx1, dz1), hn::Mul(ldx2, dz2)), d, out.z_dx);
+    hn::Store(hn::Add(hn::Mul(ldy1, dz1), hn::Mul(ldy2, dz2)), d, out.z_dy);
 }
 
 // The scalar tail of one kept triangle: its fields from its lane.

@@ -6,8 +6,12 @@
 # missing, and runs apt-get update only when it has something to install. Needs root or sudo.
 #
 # By default it installs what material/ and its tests need (cross compiler, qemu, Highway,
-# GLM, Catch2: what test-arm64.sh builds); WETCLOTH_ARM64_ENGINE=1 adds the engine's and the
-# app's dependencies, for a cross build of the whole project (docs/porting.md).
+# GLM, Catch2: test-arm64.sh's material-only build); WETCLOTH_ARM64_ENGINE=1 adds the engine's
+# and the app's dependencies, for a cross build of the whole project (docs/porting.md), which
+# test-arm64.sh also builds unless WETCLOTH_ARM64_ENGINE=0. The arm64 libraries of a
+# "Multi-Arch: same" package must have the host's version, so apt-get may upgrade a host
+# package to the newest Debian 12 update while installing its arm64 twin (libc6, libpq5...);
+# it never removes one (see below).
 #
 # One part cannot be installed beside the host's packages: OpenImageIO's arm64 build depends
 # (through OpenCV's image codecs) on GDAL, whose library packages are "Multi-Arch: none", so
