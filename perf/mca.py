@@ -84,8 +84,8 @@ KERNELS = [
      "stage": "interpolation"},
     {"kernel": "gather_interpolate", "source": "engine/raster/tile_kernels.cpp", "function": r"GatherTriangle\(",
      "rule": "vector", "element": "shaded pixel (barycentrics + attributes)", "stage": "interpolation"},
-    {"kernel": "resolve", "source": "engine/raster/tile_kernels.cpp", "function": r"ResolveTile\(",
-     "rule": "vector", "element": "framebuffer pixel (background blend + interleaved store)",
+    {"kernel": "resolve", "source": "engine/raster/tile_kernels.cpp", "function": r"ResolveTileSrgb8\(",
+     "rule": "vector", "element": "framebuffer pixel (background blend + 8-bit sRGB encoding + interleaved store)",
      "stage": "resolve+output"},
 ]
 
@@ -103,7 +103,8 @@ STAGES = {
         "texture": "texture sampling (engine/scene): no kernel row",
         "shading rest": "shading time outside the timed parts (bookkeeping)",
         "other": "frame set-up and counter sums, one thread",
-        "resolve+output (its one-thread part)": "the 8-bit sRGB conversion after the frame, one thread",
+        "skinning": "pose_scene (node transforms, linear blend skinning), one thread, when a pose is drawn",
+        "rain": "rain streaks: generation, binning and the tiles' blend, when rain falls: no kernel row",
     },
 }
 MEMORY = ("memory term = framebuffer_bytes / (the device's memory_gb_s) of DRAM time, all cores waiting, not "
@@ -333,7 +334,7 @@ def elements(kernel, c, static_per_vertex=False):
     return {"noise2": max(0, c["noise_evaluations"] - noise3), "noise3": min(noise3, c["noise_evaluations"]),
             "shade": c["shaded_pixels"], "gather_interpolate": c["shaded_pixels"], "probe": c["probe_pixels"],
             "raster": 64 * c["blocks_touched"], "gather_pack": 64 * c["blocks_touched"],
-            "resolve": c["framebuffer_bytes"] / 12}[kernel]
+            "resolve": c["framebuffer_bytes"] / 3}[kernel]
 
 
 def median(v):
@@ -384,11 +385,9 @@ def measure_stages(app, scene, repeats, loads, work, extra=()):
         rep = json.load(open(os.path.join(out, "report.json")))
         counters = rep["run"]["counters"]
         pixels = rep["run"]["width"] * rep["run"]["height"]
-        srgb = rep["run"]["srgb_ms"] * 1e6 * rep["host"]["clock_ghz"]
         for d, build in zip(rep["devices"], ("sse4", "avx2")):
             for st in d["stages"]:
-                cyc = st["cycles_per_px"] * pixels - (srgb if st["name"] == "resolve+output" else 0.0)
-                runs.setdefault((st["name"], build), []).append(cyc)
+                runs.setdefault((st["name"], build), []).append(st["cycles_per_px"] * pixels)
     return runs, counters
 
 

@@ -36,8 +36,14 @@ inline void bin_triangle(pipeline_detail::Chunk& chunk, BinnedTriangle& bt, uint
     bt.mesh_triangle = mesh_triangle;
     const uint32_t index = uint32_t(&bt - chunk.triangles.data());
     ++chunk.counters.triangles_setup;
-    const int tx0 = bt.setup.min_x / kTileSize, tx1 = bt.setup.max_x / kTileSize;
-    const int ty0 = bt.setup.min_y / kTileSize, ty1 = bt.setup.max_y / kTileSize;
+    // The bounds are inside the viewport (setup culls what has no pixel centre there), so
+    // non-negative: unsigned division by the tile size is a shift.
+    const int tx0 = int(uint32_t(bt.setup.min_x) / kTileSize), tx1 = int(uint32_t(bt.setup.max_x) / kTileSize);
+    const int ty0 = int(uint32_t(bt.setup.min_y) / kTileSize), ty1 = int(uint32_t(bt.setup.max_y) / kTileSize);
+    if (tx0 == tx1 && ty0 == ty1) {  // all but a few percent of micro-triangles
+        chunk.bins.emplace_back(uint32_t(ty0 * tiles_x + tx0), index);
+        return;
+    }
     for (int ty = ty0; ty <= ty1; ++ty)
         for (int tx = tx0; tx <= tx1; ++tx) chunk.bins.emplace_back(uint32_t(ty * tiles_x + tx), index);
 }
@@ -112,35 +118,49 @@ struct Renderer::Impl::TriangleGroup {
 };
 
 // The per-triangle tests that need no setup (non-finite vertex, outside one plane, clipping),
-// for source triangles [g, g + group.count); the unclipped ones join the batch.
+// for source triangles [g, g + group.count); the unclipped ones join the batch. Walked per run
+// of one instance's triangles, so the instance's lookups (mesh, vertices, cull flag) and the
+// counters stay out of the per-triangle loop.
 void Renderer::Impl::classify_triangles(Chunk& chunk, uint32_t g, uint32_t& instance, TriangleGroup& group) {
     FrameCounters& cnt = chunk.counters;
-    group.batch.count = 0;
-    for (uint32_t n = 0; n < group.count; ++n, ++g) {
+    SetupBatch& b = group.batch;
+    b.count = 0;
+    uint64_t nonfinite = 0, culled = 0;
+    const uint32_t end = g + group.count;
+    for (uint32_t n = 0; g < end;) {
         while (g >= instance_first_triangle[instance + 1]) ++instance;
+        const uint32_t first = instance_first_triangle[instance];
+        const uint32_t run_end = std::min(end, instance_first_triangle[instance + 1]);
         const Mesh& mesh = scene.meshes[scene.instances[instance].mesh];
-        const uint32_t t = g - instance_first_triangle[instance];
         const InstanceVertices& iv = vertices[instance];
-        const uint32_t i0 = mesh.indices[3 * t], i1 = mesh.indices[3 * t + 1], i2 = mesh.indices[3 * t + 2];
-        ++cnt.triangles_in;
-        group.instance[n] = instance, group.mesh_triangle[n] = t, group.kind[n] = TriangleGroup::Dropped;
-        const uint16_t o0 = iv.outcode[i0], o1 = iv.outcode[i1], o2 = iv.outcode[i2];
-        if ((o0 | o1 | o2) & kOutNonFinite) {
-            ++cnt.triangles_nonfinite;
-        } else if (outside_one_plane(o0, o1, o2)) {
-            ++cnt.triangles_culled;
-        } else if (needs_clipping(o0, o1, o2)) {
-            group.kind[n] = TriangleGroup::Clipped;
-        } else {
-            SetupBatch& b = group.batch;
-            group.kind[n] = TriangleGroup::Batched;
-            group.slot[n] = b.count;
-            b.v[b.count][0] = &iv.screen[i0], b.v[b.count][1] = &iv.screen[i1], b.v[b.count][2] = &iv.screen[i2];
-            b.cull_back[b.count] = !scene.materials[mesh.material].double_sided;
-            b.source[b.count] = g;
-            ++b.count;
+        const uint32_t* indices = mesh.indices.data();
+        const uint16_t* outcode = iv.outcode.data();
+        const ScreenVertex* screen = iv.screen.data();
+        const uint8_t cull_back = !scene.materials[mesh.material].double_sided;
+        for (; g < run_end; ++n, ++g) {
+            const uint32_t t = g - first;
+            const uint32_t i0 = indices[3 * t], i1 = indices[3 * t + 1], i2 = indices[3 * t + 2];
+            group.instance[n] = instance, group.mesh_triangle[n] = t, group.kind[n] = TriangleGroup::Dropped;
+            const uint16_t o0 = outcode[i0], o1 = outcode[i1], o2 = outcode[i2];
+            if ((o0 | o1 | o2) & kOutNonFinite) {
+                ++nonfinite;
+            } else if (outside_one_plane(o0, o1, o2)) {
+                ++culled;
+            } else if (needs_clipping(o0, o1, o2)) {
+                group.kind[n] = TriangleGroup::Clipped;
+            } else {
+                group.kind[n] = TriangleGroup::Batched;
+                group.slot[n] = b.count;
+                b.v[b.count][0] = &screen[i0], b.v[b.count][1] = &screen[i1], b.v[b.count][2] = &screen[i2];
+                b.cull_back[b.count] = cull_back;
+                b.source[b.count] = g;
+                ++b.count;
+            }
         }
     }
+    cnt.triangles_in += group.count;
+    cnt.triangles_nonfinite += nonfinite;
+    cnt.triangles_culled += culled;
 }
 
 // Source triangles in chunks of kSetupBatch: the tests per triangle, the setup of the unclipped

@@ -76,7 +76,7 @@ struct TileScratch {
     // The tile's shaded colours (block-major, as ids): batches land here, and one pass per tile
     // writes them and the background into the framebuffer's rows.
     alignas(64) float color_r[kTilePixels], color_g[kTilePixels], color_b[kTilePixels];
-    std::vector<uint8_t> seen;  // per bin entry: owns at least one visible pixel
+    std::vector<uint8_t> seen;  // per bin entry: owns at least one visible pixel (and a spare last one)
     std::unique_ptr<GatherBatch> batch = std::make_unique<GatherBatch>();
     int batch_material = -1;
     // Shading inputs and outputs beside the gathered attributes.

@@ -54,9 +54,10 @@ void Renderer::Impl::raster_tile(TileScratch& s, const TileRegion& region, const
     s.counters.tiles_touched += count > 0;
     s.counters.blocks_touched += rc.blocks;
     s.counters.covered_pixels += rc.covered;
-    s.seen.assign(count, 0);
-    for (int p = 0; p < kTilePixels; ++p)
-        if (s.ids[p] != kNoTriangle) s.seen[s.ids[p]] = 1;
+    // One store a pixel, no branch: empty pixels (kNoTriangle) mark the spare last entry.
+    s.seen.assign(size_t(count) + 1, 0);
+    uint8_t* seen = s.seen.data();
+    for (int p = 0; p < kTilePixels; ++p) seen[std::min(s.ids[p], count)] = 1;
     const double raster_ms = ms_since(start);
     s.raster_ms += raster_ms;
     if (settings.profile) profile_tile_raster(s, region, raster_ms, frame);

@@ -48,7 +48,8 @@ std::vector<std::string> mca_table_stages(const std::string& table_path);
 // names): 2D samples = noise_evaluations - 3D samples; 3D samples = 2 per wet-material pixel
 // (moving and static term; 1 with the static term per vertex); shade and interpolation per
 // shaded pixel; probe per probe pixel; raster and the gather's pack per pixel of every touched
-// 8x8 block (64 x blocks_touched); resolve per framebuffer pixel (framebuffer_bytes / 12).
+// 8x8 block (64 x blocks_touched); resolve per pixel of the profile's 8-bit frame
+// (framebuffer_bytes / 3: the kernel is the tiles' resolve with the sRGB8 encoding).
 double mca_elements(const std::string& kernel, const FrameCounters& counters, bool static_per_vertex);
 
 }  // namespace wc

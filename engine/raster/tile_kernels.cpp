@@ -33,6 +33,25 @@ HWY_INLINE uint64_t mask_bits(D d, M m) {
     return n >= 64 ? bits : bits & ((uint64_t(1) << n) - 1);
 }
 
+// Compress(iota + base, m) for the pack loops: the lanes of m's set bits, in order, each lane's
+// index plus base; `bits` is mask_bits(m). On the x86 targets without AVX-512 and on NEON the
+// indices come from a static table (detail::CompressTable); Compress is the same lanes elsewhere
+// (AVX-512's vpcompressd, SVE's compact).
+template <class DI>
+HWY_INLINE hn::Vec<DI> CompressedIota(DI di, hn::Mask<DI> m, uint64_t bits, int32_t base) {
+#if HWY_TARGET == HWY_AVX2 || HWY_TARGET == HWY_SSE4 || HWY_TARGET == HWY_SSSE3 || HWY_TARGET == HWY_NEON
+    constexpr size_t kLanes = hn::MaxLanes(DI());
+    static_assert(kLanes == 8 || kLanes == 4);
+    const uint32_t packed = kLanes == 8 ? detail::kCompress8.packed[bits] : detail::kCompress4.packed[bits];
+    const hn::RebindToUnsigned<DI> du;
+    const auto fields = hn::Set(du, packed) >> hn::ShiftLeft<2>(hn::Iota(du, 0));
+    return hn::Add(hn::BitCast(di, hn::And(fields, hn::Set(du, uint32_t(kLanes - 1)))), hn::Set(di, base));
+#else
+    (void)bits;
+    return hn::Compress(hn::Add(hn::Iota(di, 0), hn::Set(di, base)), m);
+#endif
+}
+
 // A triangle's depth plane and id. Scalars, broadcast where used (the broadcasts are loop
 // invariants of the inlined loops): SVE vectors are sizeless and cannot be struct members.
 struct DepthPlane {
@@ -92,6 +111,69 @@ HWY_INLINE void RasterTriangle(const SetupTriangle& tri, uint32_t id, const Tile
     constexpr int64_t kSmallEdge = int64_t(16) * kSubpixelOne * kSubpixelOne;
     bool small = true;
     for (int k = 0; k < 3; ++k) small &= std::llabs(tri.a[k]) <= kSmallEdge && std::llabs(tri.b[k]) <= kSmallEdge;
+    if (small && N >= 8) {
+        // Vectors of whole rows (AVX2: one, AVX-512: two): a vector's columns are the block's,
+        // so per block the column mask and the depth plane's x part (z0 + z_dx fx) are computed
+        // once, and each next vector steps the edges, the row and fy by N / 8 rows with one add
+        // each. The same integers and the same float expressions as the generic loop below.
+        const int rows_per_vector = int(N / 8);
+        const auto edge_row_step = [&](int k) { return hn::Set(di, int32_t(tri.b[k]) * rows_per_vector); };
+        const auto rstep0 = edge_row_step(0), rstep1 = edge_row_step(1), rstep2 = edge_row_step(2);
+        const auto row_step = hn::Set(di, rows_per_vector);
+        const auto fy_step = hn::Set(df, float(rows_per_vector));
+        const auto minus_one = hn::Set(di, -1);
+        const auto z_dx = hn::Set(df, plane.z_dx), z_dy = hn::Set(df, plane.z_dy), z_lo = hn::Set(df, -1.0f);
+        const auto id_v = hn::BitCast(df, hn::Set(di, plane.id));
+        for (int by = lb.ly0 >> 3; by <= lb.ly1 >> 3; ++by) {
+            const int row_first = std::max(lb.ly0 - by * kBlockSize, 0);
+            const int row_last = std::min(lb.ly1 - by * kBlockSize, kBlockSize - 1);
+            const int j_first = row_first * 8 / int(N) * int(N), j_end = row_last * 8 + 8;
+            const auto r0 = hn::Set(di, lb.ly0 - by * kBlockSize - 1), r1 = hn::Set(di, lb.ly1 - by * kBlockSize + 1);
+            const int Y0 = tile.y0 + by * kBlockSize;
+            const auto row_start = hn::Add(lane_row, hn::Set(di, j_first >> 3));
+            const auto fy_start = hn::ConvertTo(df, hn::Add(hn::Set(di, Y0 - tri.min_y), row_start));
+            for (int bx = lb.lx0 >> 3; bx <= lb.lx1 >> 3; ++bx) {
+                const int X0 = tile.x0 + bx * kBlockSize;
+                const int block = by * kBlocksPerTile + bx;
+                ++counts.blocks;
+                if (counts.block_triangles) ++counts.block_triangles[block];
+                const auto columns = hn::And(hn::Gt(lane_col, hn::Set(di, lb.lx0 - bx * kBlockSize - 1)),
+                                             hn::Lt(lane_col, hn::Set(di, lb.lx1 - bx * kBlockSize + 1)));
+                const auto fx = hn::ConvertTo(df, hn::Add(hn::Set(di, X0 - tri.min_x), lane_col));
+                const auto zx = hn::Add(hn::Set(df, plane.z0), hn::Mul(z_dx, fx));
+                const auto edge_start = [&](int k, hn::Vec<decltype(di)> step) {
+                    const int32_t e0 = int32_t(tri.a[k] * X0 + tri.b[k] * Y0 + tri.c[k]);
+                    return hn::Add(hn::Set(di, e0 + int32_t(tri.b[k]) * (j_first >> 3)), step);
+                };
+                auto e0 = edge_start(0, step0), e1 = edge_start(1, step1), e2 = edge_start(2, step2);
+                auto row = row_start;
+                auto fy = fy_start;
+                float* dblock = depth + block * 64;
+                float* iblock = reinterpret_cast<float*>(ids) + block * 64;
+                size_t covered = 0;
+                // Not unrolled: GCC unrolls the (at most 8) vectors fully and computes every
+                // vector's addresses before the first, more than the loop itself costs here.
+#pragma GCC unroll 1
+                for (int j = j_first; j < j_end; j += int(N)) {
+                    // All three edges >= 0 exactly when their OR has no sign bit.
+                    auto m = hn::And(columns, hn::Gt(hn::Or(hn::Or(e0, e1), e2), minus_one));
+                    if (N > 8) m = hn::And(m, hn::And(hn::Gt(row, r0), hn::Lt(row, r1)));
+                    covered += hn::CountTrue(di, m);
+                    const auto z = hn::Add(zx, hn::Mul(z_dy, fy));
+                    const auto old = hn::LoadU(df, dblock + j);
+                    const auto pass = hn::And(hn::RebindMask(df, m), hn::And(hn::Lt(z, old), hn::Ge(z, z_lo)));
+                    hn::StoreU(hn::IfThenElse(pass, z, old), df, dblock + j);
+                    hn::StoreU(hn::IfThenElse(pass, id_v, hn::LoadU(df, iblock + j)), df, iblock + j);
+                    e0 = hn::Add(e0, rstep0), e1 = hn::Add(e1, rstep1), e2 = hn::Add(e2, rstep2);
+                    row = hn::Add(row, row_step);
+                    fy = hn::Add(fy, fy_step);
+                }
+                counts.covered += covered;
+                if (counts.block_covered) counts.block_covered[block] += uint32_t(covered);
+            }
+        }
+        return;
+    }
     if (small) {
         // No data-dependent branch per block or vector either: an empty block or vector costs a
         // masked update that changes nothing, cheaper than the mispredictions of skipping it.
@@ -263,10 +345,11 @@ void GatherTriangle(const wc::GatherTriangle& g, uint32_t id, const TileRegion& 
             for (size_t j = row_first * 8 / N * N; j < row_last * 8 + 8; j += N) {
                 // No branch on an empty vector: mispredicting it costs more than the no-op store.
                 const auto m = hn::Eq(hn::LoadU(di, iblock + j), id_v);
-                visible |= mask_bits(di, m) << j;
+                const uint64_t bits = mask_bits(di, m);
+                visible |= bits << j;
                 // The register form of Compress and a full-vector store: AVX-512's compress-to-memory
                 // is microcoded and slow on Zen 4. The batch is padded for the lanes past the count.
-                const auto run = hn::Compress(hn::Add(iota, hn::Set(di, int32_t(block * 64 + j))), m);
+                const auto run = CompressedIota(di, m, bits, int32_t(block * 64 + j));
                 hn::StoreU(run, di, pixel + end);
                 // Lanes from (end - first) on take the run, rotated to start there.
                 const auto filled = hn::Set(di, int32_t(end - first));
@@ -362,14 +445,15 @@ HWY_INLINE void ResolveRowVector(DF df, const uint32_t* ids, const float* r, con
 // vectors hold 16 floats, then 8 or fewer, then single pixels for the row's tail.
 void ResolveTile(const TileRegion& tile, const uint32_t* ids, const float* r, const float* g, const float* b,
                  const float background[3], float* frame_rgb, int frame_width) {
-    const hn::CappedTag<float, 16> d16;  // 16 lanes only on AVX-512
+    const hn::CappedTag<float, 16> d16;  // 16 lanes on AVX-512 and on SVE of 512 bits or more
     const hn::CappedTag<float, 8> d8;
     const int N = int(hn::Lanes(d8));
     for (int ly = 0; ly < tile.height; ++ly) {
         float* row = frame_rgb + (size_t(tile.y0 + ly) * size_t(frame_width) + size_t(tile.x0)) * 3;
         int lx = 0;
+        // MaxLanes is a bound: SVE's vectors may hold fewer lanes at run time (4 at 128 bits).
         if constexpr (hn::MaxLanes(hn::CappedTag<float, 16>()) == 16)
-            for (; lx + 16 <= tile.width; lx += 16)  // lx is a multiple of 16: two whole blocks
+            for (; hn::Lanes(d16) == 16 && lx + 16 <= tile.width; lx += 16)  // lx a multiple of 16: two whole blocks
                 ResolveRowVector(d16, ids, r, g, b, tile_pixel_index(lx, ly), background, row + 3 * lx);
         for (; lx + N <= tile.width; lx += N)
             ResolveRowVector(d8, ids, r, g, b, tile_pixel_index(lx, ly), background, row + 3 * lx);
@@ -378,14 +462,32 @@ void ResolveTile(const TileRegion& tile, const uint32_t* ids, const float* r, co
     }
 }
 
-// 8-bit sRGB of x, the lanes of srgb8_encode_batch: one gather per lane from the bucket words
+// words[index] per lane, by one scalar load per lane through the stack on x86 and NEON: on this
+// host's Zen 4 the three 16-lane vpgatherdd of a resolved vector cost more than their 48 loads
+// (bench frame, 1 thread: the tiles' write time 2.39 -> 2.16 ms; perf/README "Micro-triangles,
+// step 6"), and Highway's SSE4 and NEON gathers are these loads already. (Not so for the probe's
+// environment BRDF table, whose eight gathers a vector beat per-lane loads: 8.1 -> 8.3 ms.) SVE
+// keeps its gather instruction (run-time vector length; not measured).
+template <class DI>
+HWY_INLINE hn::Vec<DI> LookupWords(DI di, const int32_t* words, hn::Vec<DI> index) {
+#if HWY_TARGET == HWY_SVE || HWY_TARGET == HWY_SVE2 || HWY_TARGET == HWY_SVE_256 || HWY_TARGET == HWY_SVE2_128
+    return hn::GatherIndex(di, words, index);
+#else
+    HWY_ALIGN int32_t lanes[hn::MaxLanes(DI())];
+    hn::Store(index, di, lanes);
+    for (size_t j = 0; j < hn::Lanes(di); ++j) lanes[j] = words[lanes[j]];
+    return hn::Load(di, lanes);
+#endif
+}
+
+// 8-bit sRGB of x, the lanes of srgb8_encode_batch: one lookup per lane of the bucket words
 // (material/colour.h), whose step is compared on the low bits of x's pattern.
 template <class DF>
 HWY_INLINE hn::Vec<hn::RebindToSigned<DF>> EncodeSrgb8(DF df, hn::Vec<DF> x, const int32_t* words) {
     const hn::RebindToSigned<DF> di;
     const auto bits = hn::BitCast(di, x);
     const auto inside = hn::RebindMask(di, hn::And(hn::Gt(x, hn::Zero(df)), hn::Lt(x, hn::Set(df, 1.0f))));
-    const auto word = hn::GatherIndex(di, words, hn::IfThenElseZero(inside, hn::ShiftRight<kSrgb8BucketShift>(bits)));
+    const auto word = LookupWords(di, words, hn::IfThenElseZero(inside, hn::ShiftRight<kSrgb8BucketShift>(bits)));
     const auto low_mask = hn::Set(di, (int32_t(1) << kSrgb8BucketShift) - 1);
     // low >= step's low bits, as Gt against one less (Highway 1.0 has no integer Ge).
     const auto stepped = hn::Gt(hn::And(bits, low_mask), hn::Sub(hn::And(word, hn::Set(di, 0xffff)), hn::Set(di, 1)));
@@ -421,8 +523,8 @@ void ResolveTileSrgb8(const TileRegion& tile, const uint32_t* ids, const float* 
     for (int ly = 0; ly < tile.height; ++ly) {
         uint8_t* row = frame_srgb8 + (size_t(tile.y0 + ly) * size_t(frame_width) + size_t(tile.x0)) * 3;
         int lx = 0;
-        if constexpr (hn::MaxLanes(hn::CappedTag<float, 16>()) == 16)
-            for (; lx + 16 <= tile.width; lx += 16)
+        if constexpr (hn::MaxLanes(hn::CappedTag<float, 16>()) == 16)  // and Lanes 16: see ResolveTile
+            for (; hn::Lanes(d16) == 16 && lx + 16 <= tile.width; lx += 16)
                 ResolveRowVectorSrgb8(d16, ids, r, g, b, tile_pixel_index(lx, ly), background, scale, words,
                                       row + 3 * lx);
         for (; lx + N <= tile.width; lx += N)

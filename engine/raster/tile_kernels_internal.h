@@ -36,6 +36,29 @@ inline void count_helpers(uint64_t visible, int n, int block, GatherCounts& coun
     if (counts.block_helpers) counts.block_helpers[block] += uint32_t(helpers);
 }
 
+// Compress indices of 4- and 8-lane vectors: entry m holds, in 4-bit fields from the lowest,
+// the lanes whose bit is set in m, in order (then the others). The x86 targets without AVX-512
+// and NEON pack a gather's pixel indices with it: Highway 1.0.3's Compress keeps its table as a
+// local constexpr array, which GCC 12 rebuilds on the stack at every call (1 KiB on AVX2: most
+// of the gather's instructions there, by callgrind; 256 bytes on NEON, 16 of the 52
+// instructions of the aarch64 pack loop, by its assembly).
+template <int kLanes>
+struct CompressTable {
+    uint32_t packed[1 << kLanes] = {};
+    constexpr CompressTable() {
+        for (uint32_t m = 0; m < (1u << kLanes); ++m) {
+            uint32_t out = 0, n = 0;
+            for (uint32_t i = 0; i < uint32_t(kLanes); ++i)
+                if ((m >> i) & 1) out |= i << (4 * n++);
+            for (uint32_t i = 0; i < uint32_t(kLanes); ++i)
+                if (!((m >> i) & 1)) out |= i << (4 * n++);
+            packed[m] = out;
+        }
+    }
+};
+inline constexpr CompressTable<8> kCompress8{};
+inline constexpr CompressTable<4> kCompress4{};
+
 // One framebuffer pixel of a tile's resolve: its colour from the planes, or the background.
 inline void resolve_pixel(const uint32_t* ids, const float* r, const float* g, const float* b, int p,
                           const float background[3], float* out) {

@@ -438,6 +438,21 @@ struct ProbeBatch {
             }
         }
     }
+    // A coherent batch, as neighbouring pixels of a surface give: normals turning slowly (the
+    // reflections cross cube faces now and then), the roughness at one of two values in runs
+    // (a wet print and the dry cloth: two levels) and now and then between them.
+    static ProbeBatch coherent(size_t count) {
+        ProbeBatch b(count, 1, false);
+        for (size_t k = 0; k < count + 3; ++k) {
+            const float a = 0.013f * float(k);
+            b.nx[k] = std::sin(a), b.ny[k] = 0.6f, b.nz[k] = std::cos(a);
+            b.vx[k] = 0.3f, b.vy[k] = 2.0f, b.vz[k] = 1.0f;
+            b.wx[k] = 0.001f * float(k), b.wy[k] = 1.0f, b.wz[k] = 0.0f;
+            b.rough[k] = (k / 7) % 3 == 0 ? 0.15f : 0.65f;
+            if (k % 37 == 5) b.rough[k] = 0.4f;
+        }
+        return b;
+    }
     wc::ProbeInputs inputs(size_t shift, size_t count, float k_d = 1.0f, float k_s = 1.0f) const {
         wc::ProbeInputs in;
         in.count = count;
@@ -554,49 +569,52 @@ TEST_CASE("probe lighting stays finite for degenerate inputs and empty probes", 
 }
 
 TEST_CASE("probe lighting SIMD matches the scalar reference on every target", "[probe]") {
-    const ProbeBatch batch(1100, 9);
-    const wc::CubeLevel sky = level_from(32, [](glm::vec3 d) {
-        return glm::vec3(1.0f + d.y + 3.0f * std::max(d.x, 0.0f), 0.5f + 0.4f * d.z, 2.0f * d.x * d.x);
-    });
-    // Degenerate probes too: zero-size levels, no SH, no chain, an empty table (the fit).
-    wc::CubeMap zero_levels;
-    zero_levels.levels = {wc::CubeLevel{}, constant_level(2, glm::vec3(1.0f)), wc::CubeLevel{}};
-    const wc::EnvBrdfLut empty_lut;
-    const auto compare = [&](const wc::ProbeView& view, const char* what) {
-        for (const wc::SimdTarget& t : wc::supported_simd_targets()) {
-            const wc::ScopedSimdTarget scope(t);
-            for (size_t n = 0; n <= 68; ++n)
-                for (size_t shift : {size_t(0), size_t(1)}) {
-                    const size_t m = n == 68 ? 1000 : n;  // 0..67, and one long batch
-                    INFO("target " << t.name << " probe " << what << " n " << m << " shift " << shift);
-                    std::vector<float> rs(m + 2, 0.25f), gs(m + 2, 0.5f), bs(m + 2, 0.75f);
-                    std::vector<float> rr = rs, gr = gs, br = bs;
-                    const wc::ProbeInputs in = batch.inputs(shift, m, 0.9f, 1.1f);
-                    wc::probe_lighting_batch_simd(view, in, rs.data() + 1, gs.data() + 1, bs.data() + 1);
-                    wc::probe_lighting_batch_reference(view, in, rr.data() + 1, gr.data() + 1, br.data() + 1);
-                    bool same = true;
-                    for (size_t k = 0; k < m + 2; ++k) same &= rs[k] == rr[k] && gs[k] == gr[k] && bs[k] == br[k];
-                    CHECK(same);
-                }
-        }
-    };
-    for (wc::EnvBrdfMode mode : {wc::EnvBrdfMode::SplitSum, wc::EnvBrdfMode::Analytic})
-        for (bool parallax : {true, false}) {
-            TestProbe probe(sky, 8, mode, parallax);
-            compare(probe.view, parallax ? "sky parallax" : "sky");
-        }
-    TestProbe probe(sky, 8, wc::EnvBrdfMode::SplitSum, true);
-    wc::ProbeView view = probe.view;
-    view.specular = &zero_levels;
-    compare(view, "zero-size levels");
-    view = probe.view;
-    view.irradiance = nullptr;
-    view.lut = &empty_lut;
-    compare(view, "no SH and an empty table");
-    view = probe.view;
-    view.specular = nullptr;
-    compare(view, "no chain");
-    compare(wc::ProbeView{}, "nothing");
+    // Random points (a vector's lanes read many cube faces and levels) and a coherent batch (one
+    // or two faces and levels a vector, as the pixels of a surface read).
+    for (const ProbeBatch& batch : {ProbeBatch(1100, 9), ProbeBatch::coherent(1100)}) {
+        const wc::CubeLevel sky = level_from(32, [](glm::vec3 d) {
+            return glm::vec3(1.0f + d.y + 3.0f * std::max(d.x, 0.0f), 0.5f + 0.4f * d.z, 2.0f * d.x * d.x);
+        });
+        // Degenerate probes too: zero-size levels, no SH, no chain, an empty table (the fit).
+        wc::CubeMap zero_levels;
+        zero_levels.levels = {wc::CubeLevel{}, constant_level(2, glm::vec3(1.0f)), wc::CubeLevel{}};
+        const wc::EnvBrdfLut empty_lut;
+        const auto compare = [&](const wc::ProbeView& view, const char* what) {
+            for (const wc::SimdTarget& t : wc::supported_simd_targets()) {
+                const wc::ScopedSimdTarget scope(t);
+                for (size_t n = 0; n <= 68; ++n)
+                    for (size_t shift : {size_t(0), size_t(1)}) {
+                        const size_t m = n == 68 ? 1000 : n;  // 0..67, and one long batch
+                        INFO("target " << t.name << " probe " << what << " n " << m << " shift " << shift);
+                        std::vector<float> rs(m + 2, 0.25f), gs(m + 2, 0.5f), bs(m + 2, 0.75f);
+                        std::vector<float> rr = rs, gr = gs, br = bs;
+                        const wc::ProbeInputs in = batch.inputs(shift, m, 0.9f, 1.1f);
+                        wc::probe_lighting_batch_simd(view, in, rs.data() + 1, gs.data() + 1, bs.data() + 1);
+                        wc::probe_lighting_batch_reference(view, in, rr.data() + 1, gr.data() + 1, br.data() + 1);
+                        bool same = true;
+                        for (size_t k = 0; k < m + 2; ++k) same &= rs[k] == rr[k] && gs[k] == gr[k] && bs[k] == br[k];
+                        CHECK(same);
+                    }
+            }
+        };
+        for (wc::EnvBrdfMode mode : {wc::EnvBrdfMode::SplitSum, wc::EnvBrdfMode::Analytic})
+            for (bool parallax : {true, false}) {
+                TestProbe probe(sky, 8, mode, parallax);
+                compare(probe.view, parallax ? "sky parallax" : "sky");
+            }
+        TestProbe probe(sky, 8, wc::EnvBrdfMode::SplitSum, true);
+        wc::ProbeView view = probe.view;
+        view.specular = &zero_levels;
+        compare(view, "zero-size levels");
+        view = probe.view;
+        view.irradiance = nullptr;
+        view.lut = &empty_lut;
+        compare(view, "no SH and an empty table");
+        view = probe.view;
+        view.specular = nullptr;
+        compare(view, "no chain");
+        compare(wc::ProbeView{}, "nothing");
+    }
 }
 
 TEST_CASE("probe lighting timing scalar vs SIMD", "[.probe_bench]") {

@@ -54,8 +54,8 @@ wc::ProfileResult sample_run() {
     c.shaded_pixels = 40000;
     c.helper_pixels = 9000;
     c.wet_material_pixels = 30000;
-    c.noise_evaluations = 30000 * 4;  // O = 2 octaves + moving + static
-    c.framebuffer_bytes = 320ull * 180 * 12;
+    c.noise_evaluations = 30000 * 4;         // O = 2 octaves + moving + static
+    c.framebuffer_bytes = 320ull * 180 * 3;  // the profile's 8-bit frame
     return run;
 }
 
@@ -97,7 +97,7 @@ TEST_CASE("mca: the checked-in table parses and covers every stage the profile c
     split.timings.tiles_ms = 1.0;
     wc::Frame unsplit;
     for (const wc::Frame* f : {&split, &unsplit})
-        for (const wc::StageCost& s : wc::frame_stages(*f, 0.1)) CHECK(covers(s.name));
+        for (const wc::StageCost& s : wc::frame_stages(*f)) CHECK(covers(s.name));
     wc::McaCosts a53;
     REQUIRE(wc::load_mca_costs(table_path(), "cortex-a53", 128, a53));
     for (const wc::McaKernelCost& k : a53.kernels)
@@ -166,7 +166,7 @@ TEST_CASE("mca: a stage's device cycles are the table's cycles per element x the
           Approx((128000 * kernel(t, "gather_pack").cycles_per_element +
                   40000 * kernel(t, "gather_interpolate").cycles_per_element) /
                  pixels));
-    // Resolve: one per framebuffer pixel, plus its one-thread part (0.4 ms) by the factor model
+    // Resolve: one per framebuffer pixel, plus the one-thread part this run gives it (0.4 ms) by the factor model
     // on every device core.
     const double srgb = 0.4 * 4 * 1e6 * 3.6 * 3.0 / pixels;
     CHECK(stage("resolve+output").device_cycles_per_pixel == Approx(kernel(t, "resolve").cycles_per_element + srgb));
@@ -175,7 +175,7 @@ TEST_CASE("mca: a stage's device cycles are the table's cycles per element x the
     CHECK(stage("vertex").device_cycles_per_pixel == Approx(0.2 * 2 * 1e6 * 3.6 * 3.0 / pixels));
     CHECK(stage("vertex").source == "core_factor");
     // The memory term: the framebuffer's bytes at 5.3 GB/s, all 4 cores at 1.3 GHz waiting.
-    CHECK(v.memory_cycles_per_pixel == Approx(320.0 * 180 * 12 / 5.3e9 * 1.3e9 * 4 / pixels));
+    CHECK(v.memory_cycles_per_pixel == Approx(320.0 * 180 * 3 / 5.3e9 * 1.3e9 * 4 / pixels));
     double sum = v.memory_cycles_per_pixel;
     for (const wc::StageBudget& b : v.stages) sum += b.device_cycles_per_pixel;
     CHECK(v.cycles_per_pixel == Approx(sum));

@@ -5,6 +5,7 @@
 #include "engine/pipeline/pipeline.h"
 #include "engine/scene/scene.h"
 #include "engine/raster/tile_kernels.h"
+#include "engine/raster/tile_kernels_internal.h"
 #include "tests/simd_targets.h"
 #include "tests/support.h"
 #include "wetcloth/material/colour.h"
@@ -13,6 +14,8 @@
 
 #include <cstring>
 #include <limits>
+#include <memory>
+#include <numeric>
 #include <random>
 #include <vector>
 
@@ -80,6 +83,9 @@ struct TileResult {
     std::vector<float> depth;
     std::vector<uint32_t> ids;
     wc::RasterCounts raster;
+    // The profiler's per-block tallies, which raster fills when given them.
+    std::vector<uint32_t> block_triangles = std::vector<uint32_t>(wc::kBlocksPerTile * wc::kBlocksPerTile, 0u);
+    std::vector<uint32_t> block_covered = std::vector<uint32_t>(wc::kBlocksPerTile * wc::kBlocksPerTile, 0u);
     std::unique_ptr<wc::GatherBatch> batch = std::make_unique<wc::GatherBatch>();
     std::vector<std::unique_ptr<wc::GatherBatch>> full;  // batches that filled up, in order
     wc::GatherCounts gather;
@@ -92,6 +98,8 @@ TileResult run_tile(const RandomTriangles& tris, const wc::TileRegion& region, b
     TileResult r;
     r.depth.assign(wc::kTilePixels, 1.0f);
     r.ids.assign(wc::kTilePixels, wc::kNoTriangle);
+    r.raster.block_triangles = r.block_triangles.data();  // the buffers move with r
+    r.raster.block_covered = r.block_covered.data();
     std::vector<const wc::SetupTriangle*> list;
     for (const wc::SetupTriangle& t : tris.setup) list.push_back(&t);
     if (simd)
@@ -133,10 +141,16 @@ TEST_CASE("SIMD visibility and gather equal the scalar references bit for bit on
     for (const wc::TileRegion& region : regions) {
         TileResult ref = run_tile(tris, region, false);
         REQUIRE(ref.raster.covered > 0);
+        // The per-block tallies add up to the tile's counts.
+        REQUIRE(std::accumulate(ref.block_triangles.begin(), ref.block_triangles.end(), uint64_t(0)) ==
+                ref.raster.blocks);
+        REQUIRE(std::accumulate(ref.block_covered.begin(), ref.block_covered.end(), uint64_t(0)) == ref.raster.covered);
         for_each_target([&](const char*) {
             TileResult simd = run_tile(tris, region, true);
             REQUIRE(simd.raster.blocks == ref.raster.blocks);
             REQUIRE(simd.raster.covered == ref.raster.covered);
+            REQUIRE(simd.block_triangles == ref.block_triangles);
+            REQUIRE(simd.block_covered == ref.block_covered);
             REQUIRE(same_bits(simd.depth.data(), ref.depth.data(), wc::kTilePixels));
             REQUIRE(simd.ids == ref.ids);
             REQUIRE(simd.gather.shaded == ref.gather.shaded);
@@ -168,6 +182,28 @@ TEST_CASE("SIMD visibility and gather equal the scalar references bit for bit on
             }
         });
     }
+}
+
+TEST_CASE("the gather's compress tables list each mask's set lanes in order, then the others", "[kernels]") {
+    // The pack loops of the 4- and 8-lane x86 targets take their compressed lanes from these
+    // tables (detail::CompressTable); the gather test above checks them through whole tiles,
+    // this one every mask.
+    const auto check = [](const uint32_t* packed, int lanes) {
+        for (uint32_t m = 0; m < (1u << lanes); ++m) {
+            std::vector<uint32_t> expected;
+            for (int i = 0; i < lanes; ++i)
+                if ((m >> i) & 1) expected.push_back(uint32_t(i));
+            for (int i = 0; i < lanes; ++i)
+                if (!((m >> i) & 1)) expected.push_back(uint32_t(i));
+            for (int f = 0; f < lanes; ++f) {
+                INFO("mask " << m << " field " << f);
+                REQUIRE(((packed[m] >> (4 * f)) & 0xfu) == expected[size_t(f)]);
+            }
+            if (lanes < 8) REQUIRE((packed[m] >> (4 * lanes)) == 0u);
+        }
+    };
+    check(wc::detail::kCompress8.packed, 8);
+    check(wc::detail::kCompress4.packed, 4);
 }
 
 TEST_CASE("each visible pixel is gathered exactly once and helpers complete 2x2 quads", "[kernels]") {
