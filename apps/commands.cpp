@@ -9,6 +9,7 @@
 #include "engine/profile/profile.h"
 #include "engine/raster/raster.h"
 #include "engine/scene/scene.h"
+#include "engine/video/video_writer.h"
 #include "wetcloth/material/noise.h"
 #include "wetcloth/material/wet_mask.h"
 
@@ -61,6 +62,9 @@ void add_scene_options(CLI::App& command, SceneOptions& o) {
                        "Pose the scene by this glTF animation (name or index; wetcloth info lists them)");
     command.add_option("--anim-time", o.anim_time,
                        "Second of --animation to draw (clamped to its keys; default: its first key)");
+    command.add_option("--rain", o.rain,
+                       "Rain at DENSITY drops per m^3 (on, or overriding the scene's extras.rain density)");
+    command.add_flag("--no-rain", o.no_rain, "No rain, whatever the scene's extras.rain says");
 }
 
 namespace {
@@ -80,6 +84,23 @@ void pose_prepared(Prepared& p, const SceneOptions& o) {
         p.scene.camera.present = true;
     }
     pose_scene(p.scene, p.animation, p.anim_seconds, p.settings.kernels == KernelPath::Reference);
+}
+
+// --rain and --no-rain over the scene's extras.rain.
+void apply_rain_options(Scene& scene, const SceneOptions& o) {
+    if (o.rain && o.no_rain) fail("--rain and --no-rain: give one of them");
+    if (o.no_rain) scene.rain.enabled = false;
+    if (!o.rain) return;
+    RainParams rain = scene.rain;
+    rain.enabled = true;
+    rain.density = *o.rain;
+    // The same ranges as extras.rain (the scene's other keys passed them when it loaded).
+    if (const std::string problem = rain_params_problem(rain); !problem.empty()) {
+        char text[64];
+        std::snprintf(text, sizeof text, "%g", *o.rain);
+        fail(std::string("--rain ") + text + " (drops per m^3): " + problem);
+    }
+    scene.rain = rain;
 }
 
 void parse_size(const std::string& text, int& width, int& height) {
@@ -199,7 +220,10 @@ Prepared prepare(const SceneOptions& o) {
     make_materials_wet(p.scene, o.wet);
     apply_wet_overrides(p.scene, o.set);
     p.settings.time = p.scene.time.value_or(0.3);
+    apply_rain_options(p.scene, o);
     pose_prepared(p, o);
+    // A posed scene's rain falls on the animation's clock (README "Rain").
+    if (p.animation >= 0) p.settings.rain_seconds = p.anim_seconds;
     return p;
 }
 
@@ -296,7 +320,13 @@ void add_animate_options(CLI::App& command, AnimateOptions& o) {
     command.add_option("--from", o.from, "Time of the first frame")->required();
     command.add_option("--to", o.to, "Time of the last frame")->required();
     command.add_option("--frames", o.frames, "Number of frames in the whole sequence")->required();
-    command.add_option("--out-dir", o.out_dir, "Folder for frame_NNNN.png")->required();
+    command.add_option("--out-dir", o.out_dir, "Folder for frame_NNNN.png (needed unless --video is given)");
+    command.add_option("--video", o.video,
+                       "Also (or, without --out-dir, only) encode the frames into this video "
+                       "(.mp4, .mov or .mkv; H.264, else MPEG-4)");
+    command.add_option("--fps", o.fps, "With --video: frames per second (1..240, default 24)");
+    command.add_option("--video-codec", o.video_codec, "With --video: auto (H.264 if the build has it), h264 or mpeg4")
+        ->capture_default_str();
     command.add_option("--first", o.first, "First frame index to render (sharding)");
     command.add_option("--last", o.last, "Last frame index to render, inclusive (sharding)");
     command.add_option("--anim-from", o.anim_from,
@@ -308,10 +338,15 @@ void add_animate_options(CLI::App& command, AnimateOptions& o) {
 
 namespace {
 
+// Frame i of `frames` spread evenly from `from` to `to` (both included; one frame: `from`).
+double sequence_value(double from, double to, int i, int frames) {
+    return frames == 1 ? from : from + (to - from) * double(i) / double(frames - 1);
+}
+
 // The animation clock of frame i of `frames`: --anim-from to --anim-to linearly, wrapped into
 // the animation's [first key, last key] past its end, so a walk cycle keeps walking.
 double anim_seconds_at(const Animation& a, double from, double to, int i, int frames) {
-    const double s = frames == 1 ? from : from + (to - from) * double(i) / double(frames - 1);
+    const double s = sequence_value(from, to, i, frames);
     if (s <= a.end || !(a.duration() > 0.0)) return s;
     return a.start + std::fmod(s - a.start, a.duration());
 }
@@ -330,18 +365,39 @@ int run_animate(const AnimateOptions& o) {
         fail("--anim-from/--anim-to need --animation NAME|INDEX (wetcloth info lists them)");
     for (const auto& [name, value] : {std::pair{"--anim-from", o.anim_from}, std::pair{"--anim-to", o.anim_to}})
         if (value && !std::isfinite(*value)) fail(std::string(name) + " must be a finite number of seconds");
+    if (o.out_dir.empty() && o.video.empty()) fail("animate needs --out-dir DIR (PNG frames), --video FILE, or both");
+    VideoSettings video_settings;
+    if (o.video.empty() && (o.fps || o.video_codec != "auto"))
+        fail(std::string(o.fps ? "--fps" : "--video-codec") + " applies to --video only");
+    if (!parse_video_codec(o.video_codec, video_settings.codec))
+        fail("--video-codec " + o.video_codec + ": expected auto, h264 or mpeg4");
+    video_settings.fps = o.fps.value_or(video_settings.fps);
+    if (o.fps && (*o.fps < 1 || *o.fps > 240)) fail("--fps " + std::to_string(*o.fps) + ": must be 1..240");
+    if (!o.video.empty())
+        if (const std::string problem = check_video_path(o.video); !problem.empty()) fail(o.video + ": " + problem);
     Prepared p = prepare(o.scene);
+    // The video is opened (staged) before any frame is drawn, so a bad path or a missing
+    // encoder stops the command at once; it lands in place only when every frame is in.
+    std::unique_ptr<VideoWriter> video;
+    if (!o.video.empty()) {
+        video_settings.width = p.settings.width;
+        video_settings.height = p.settings.height;
+        ensure_parent_folder(o.video);
+        video = std::make_unique<VideoWriter>(o.video, video_settings);
+    }
     const Animation* animation = p.animation >= 0 ? &p.scene.animations[size_t(p.animation)] : nullptr;
     const double anim_from = o.anim_from.value_or(animation ? animation->start : 0.0);
     const double anim_to = o.anim_to.value_or(animation ? animation->end : 0.0);
     const bool kernels_ref = p.settings.kernels == KernelPath::Reference;
     if (animation)
         pose_scene(p.scene, p.animation, anim_seconds_at(*animation, anim_from, anim_to, first, o.frames), kernels_ref);
-    std::error_code ec;
-    std::filesystem::create_directories(o.out_dir, ec);
-    if (ec) fail(o.out_dir + ": cannot create folder (" + ec.message() + ")");
+    if (!o.out_dir.empty()) {
+        std::error_code ec;
+        std::filesystem::create_directories(o.out_dir, ec);
+        if (ec) fail(o.out_dir + ": cannot create folder (" + ec.message() + ")");
+    }
     // Probes are baked once, at the first frame's time and pose.
-    setup_probes(p, o.scene, o.frames == 1 ? o.from : o.from + (o.to - o.from) * double(first) / double(o.frames - 1));
+    setup_probes(p, o.scene, sequence_value(o.from, o.to, first, o.frames));
     Renderer renderer(p.scene);
     attach_probes(p, renderer);
     Frame frame;
@@ -349,14 +405,19 @@ int run_animate(const AnimateOptions& o) {
     int count = last - first + 1;
     p.settings.output = FrameOutput::Srgb8;  // PNG frames: the tiles write the 8-bit image
     for (int i = first; i <= last; ++i) {
-        double t = o.frames == 1 ? o.from : o.from + (o.to - o.from) * double(i) / double(o.frames - 1);
+        double t = sequence_value(o.from, o.to, i, o.frames);
         p.settings.time = t;
         if (animation)
             pose_scene(p.scene, p.animation, anim_seconds_at(*animation, anim_from, anim_to, i, o.frames), kernels_ref);
+        // The rain's clock: the animation's seconds, not wrapped (the rain keeps falling), else t.
+        p.settings.rain_seconds = animation ? sequence_value(anim_from, anim_to, i, o.frames) : t;
         renderer.render(p.settings, frame);
-        char name[32];
-        std::snprintf(name, sizeof name, "frame_%04d.png", i);
-        write_srgb_image((std::filesystem::path(o.out_dir) / name).string(), frame);
+        if (!o.out_dir.empty()) {
+            char name[32];
+            std::snprintf(name, sizeof name, "frame_%04d.png", i);
+            write_srgb_image((std::filesystem::path(o.out_dir) / name).string(), frame);
+        }
+        if (video) video->add_frame(frame.srgb8.data(), frame.width, frame.height);
         int done = i - first + 1;
         if (tty) {
             const int width = 30;
@@ -367,7 +428,15 @@ int run_animate(const AnimateOptions& o) {
         }
     }
     if (tty) std::fprintf(stderr, "\n");
-    std::printf("wrote %d frames (%d..%d of %d) to %s\n", count, first, last, o.frames, o.out_dir.c_str());
+    if (video) {
+        video->finish();
+        const bool h264 = video->encoder_name() == "libx264";
+        std::printf("wrote %s: %d frames %dx%d at %d fps, %s (%s)\n", o.video.c_str(), video->frames(),
+                    video_settings.width, video_settings.height, video_settings.fps, h264 ? "H.264" : "MPEG-4 part 2",
+                    video->encoder_name().c_str());
+    }
+    if (!o.out_dir.empty())
+        std::printf("wrote %d frames (%d..%d of %d) to %s\n", count, first, last, o.frames, o.out_dir.c_str());
     return 0;
 }
 
@@ -428,6 +497,13 @@ int run_bench(const BenchOptions& o) {
                     "ns_per_vertex_with_nodes=%.2f (one thread, medians)\n",
                     pose_median, skin_median, (unsigned long long)pose.skinned_vertices, skin_median * per_vertex,
                     pose_median * per_vertex);
+    }
+    if (renderer.rain_stats().enabled) {
+        const RainStats& r = renderer.rain_stats();
+        std::printf("rain_streaks_generated=%llu rain_streaks_drawn=%llu rain_bin_entries=%llu rain_pixels=%llu "
+                    "rain_generate_ms=%.3f rain_blend_thread_ms=%.3f (last frame)\n",
+                    (unsigned long long)r.generated, (unsigned long long)r.drawn, (unsigned long long)r.bin_entries,
+                    (unsigned long long)r.pixels, r.generate_ms, r.blend_thread_ms);
     }
     if (o.stages) {
         // Per-stage medians over the timed frames.

@@ -40,6 +40,10 @@ struct SceneOptions {
     // and the second of it to draw; no animation: the rest pose.
     std::string animation;
     std::optional<double> anim_time;
+    // Rain (README "Rain"): --rain DENSITY turns it on (or overrides the scene's density),
+    // --no-rain turns it off.
+    std::optional<double> rain;
+    bool no_rain = false;
 };
 void add_scene_options(CLI::App& command, SceneOptions& options);
 
@@ -81,6 +85,11 @@ struct AnimateOptions {
     std::string out_dir;
     std::optional<int> first, last;
     std::optional<double> anim_from, anim_to;  // default: the animation's first and last key
+    // --video FILE: the frames encoded into one video (engine/video/); with --out-dir as well,
+    // both the video and the PNG frames.
+    std::string video;
+    std::optional<int> fps;  // default 24
+    std::string video_codec = "auto";
 };
 
 struct BenchOptions {

@@ -63,6 +63,9 @@ int run_reference(const ReferenceOptions& o) {
     if (stats.wet_material_hits > 0)
         std::printf(", wet %.4g%% of cloth samples",
                     100.0 * double(stats.wet_samples) / double(stats.wet_material_hits));
+    // README "Rain": the streaks are a screen-space picture of motion blur, not geometry a ray
+    // can hit; the reference measures the wet material, so it draws none.
+    if (scene.rain.enabled) std::printf(" (rain-free: the reference draws no rain; compare against --no-rain)");
     std::printf("\n");
     return 0;
 }

@@ -6,7 +6,7 @@ set(WETCLOTH_ENGINE_SOURCES
   core/fs_guard.cpp core/staged_file.cpp core/text.cpp core/json_fields.cpp core/parallel.cpp
   # scene: the in-memory scene, textures, the built-in scene, posing (animation, skinning kernel
   # beside its reference)
-  scene/scene.cpp scene/texture.cpp scene/default_scene.cpp
+  scene/scene.cpp scene/rain.cpp scene/texture.cpp scene/default_scene.cpp
   scene/animation.cpp scene/skinning.cpp scene/skinning_reference.cpp
   # gltf: the glTF 2.0 loader, one file per section in the order they run (gltf_loader.cpp)
   gltf/gltf_loader.cpp gltf/prescan.cpp gltf/tinygltf_io.cpp gltf/nodes.cpp gltf/accessors.cpp gltf/materials.cpp gltf/meshes.cpp gltf/traversal.cpp
@@ -16,7 +16,7 @@ set(WETCLOTH_ENGINE_SOURCES
   raster/tile_kernels_reference.cpp
   # pipeline: the renderer, one file per stage (vertex -> triangle setup and binning -> tile stage -> shading)
   pipeline/settings.cpp pipeline/renderer.cpp pipeline/front_end.cpp pipeline/tile_stage.cpp
-  pipeline/batch_shading.cpp pipeline/block_costs.cpp
+  pipeline/batch_shading.cpp pipeline/block_costs.cpp pipeline/rain.cpp pipeline/rain_simd.cpp
   # image: framebuffer file I/O, image metrics
   image/image_io.cpp image/image_compare.cpp
   # raytrace: the one Embree device, the one world-space scene for it
@@ -32,6 +32,29 @@ target_include_directories(wetcloth_engine PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(wetcloth_engine
   PUBLIC wetcloth_material glm::glm
   PRIVATE wetcloth_options TinyGLTF::TinyGLTF PkgConfig::OIIO TBB::tbb embree hwy::hwy)
+
+# video (engine/video/): sequences encoded through FFmpeg's libraries, found by pkg-config
+# (Debian: libavcodec-dev libavformat-dev libswscale-dev libavutil-dev). Without them the build
+# still works and the writer refuses, saying the build has no FFmpeg (WETCLOTH_VIDEO=OFF does
+# the same on purpose).
+option(WETCLOTH_VIDEO "Encode animate --video through FFmpeg's libraries when pkg-config finds them" ON)
+set(WETCLOTH_HAVE_FFMPEG OFF)
+if(WETCLOTH_VIDEO)
+  pkg_check_modules(FFMPEG QUIET IMPORTED_TARGET GLOBAL libavcodec libavformat libswscale libavutil)
+  if(FFMPEG_FOUND)
+    set(WETCLOTH_HAVE_FFMPEG ON)
+  else()
+    message(STATUS "wetcloth: FFmpeg's libraries not found, so animate --video is off. To have it:\n  sudo apt-get install -y libavcodec-dev libavformat-dev libswscale-dev libavutil-dev")
+  endif()
+endif()
+set(WETCLOTH_HAVE_FFMPEG ${WETCLOTH_HAVE_FFMPEG} PARENT_SCOPE)
+target_sources(wetcloth_engine PRIVATE video/video_settings.cpp)
+if(WETCLOTH_HAVE_FFMPEG)
+  target_sources(wetcloth_engine PRIVATE video/video_writer.cpp)
+  target_link_libraries(wetcloth_engine PRIVATE PkgConfig::FFMPEG)
+else()
+  target_sources(wetcloth_engine PRIVATE video/video_writer_none.cpp)
+endif()
 
 # The parallel-loop back end (engine/core/parallel.h): oneTBB, or plain std::thread for the
 # ThreadSanitizer build (Debian's oneTBB is not instrumented). The tsan preset picks std.

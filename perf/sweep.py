@@ -77,7 +77,9 @@ def reference_image(args, scene_name, scene_args, t):
 
 
 def measure(args, scene_name, scene_args, t, config_name, config_args, ref_png):
-    common = [*scene_args, *config_args, "--size", args.size, "--time", str(t), "--threads", str(args.threads)]
+    # The reference draws no rain (README "Rain"), so the comparison excludes it: --no-rain.
+    common = [*scene_args, *config_args, "--no-rain", "--size", args.size, "--time", str(t),
+              "--threads", str(args.threads)]
     bench = run([args.wetcloth, "bench", *common, "--frames", str(args.frames), "--warmup", str(args.warmup)])
     fields = dict(re.findall(r"(\w+)=([\w.]+)", bench))
     os.makedirs(os.path.join(args.out, "images"), exist_ok=True)

@@ -42,10 +42,11 @@ set(WETCLOTH_ENGINE_TESTS
   engine/scene/test_pose.cpp
   engine/gltf/test_gltf_loader.cpp
   engine/raster/test_raster.cpp engine/raster/test_setup_kernels.cpp engine/raster/test_tile_kernels.cpp
-  engine/pipeline/test_render.cpp engine/pipeline/test_quality_render.cpp
+  engine/pipeline/test_render.cpp engine/pipeline/test_quality_render.cpp engine/pipeline/test_rain.cpp
   engine/image/test_image_compare.cpp engine/image/test_image_io.cpp
   engine/probe/test_probe.cpp
   engine/reference/test_reference.cpp
+  engine/video/test_video_writer.cpp
   engine/profile/test_profile.cpp engine/profile/test_mca.cpp
   # hard cases across the stages: the malformed-scene corpus, extreme inputs, hostile frames
   engine/hard/test_hard_corpus.cpp engine/hard/test_hard_extremes.cpp engine/hard/test_hard_render.cpp)
@@ -59,12 +60,34 @@ catch_discover_tests(wetcloth_engine_tests TEST_PREFIX "engine: ")
 # apps/: the wetcloth command line, run as a user would.
 set(WETCLOTH_APP_TESTS
   app/test_cli.cpp app/test_cli_probe.cpp app/test_cli_profile.cpp app/test_cli_reference.cpp
-  app/test_cli_regressions.cpp app/test_cli_animation.cpp)
+  app/test_cli_regressions.cpp app/test_cli_animation.cpp app/test_cli_video.cpp
+  app/test_cli_showcase.cpp app/test_cli_rain.cpp)
 add_executable(wetcloth_app_tests main.cpp support.cpp ${WETCLOTH_APP_TESTS})
 target_link_libraries(wetcloth_app_tests PRIVATE wetcloth_engine wetcloth_options Catch2::Catch2 PkgConfig::OIIO)
 target_compile_definitions(wetcloth_app_tests PRIVATE ${WETCLOTH_TEST_DEFINITIONS})
+# The showcase composer's test runs examples/showcase/compose.py with python3 (./run installs
+# it); not found, that test fails saying so.
+find_program(WETCLOTH_PYTHON3 python3)
+if(NOT WETCLOTH_PYTHON3)
+  set(WETCLOTH_PYTHON3 "")
+endif()
+target_compile_definitions(wetcloth_app_tests PRIVATE WETCLOTH_PYTHON3="${WETCLOTH_PYTHON3}"
+  WETCLOTH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(wetcloth_app_tests wetcloth)
 catch_discover_tests(wetcloth_app_tests TEST_PREFIX "app: ")
+
+# The video tests read the files back through FFmpeg's libraries (tests/video_readback.cpp);
+# a build without them tests that --video refuses instead.
+if(WETCLOTH_HAVE_FFMPEG)
+  foreach(t wetcloth_engine_tests wetcloth_app_tests)
+    target_sources(${t} PRIVATE video_readback.cpp)
+    target_link_libraries(${t} PRIVATE PkgConfig::FFMPEG)
+    target_compile_definitions(${t} PRIVATE WETCLOTH_HAVE_FFMPEG=1)
+  endforeach()
+else()
+  target_compile_definitions(wetcloth_engine_tests PRIVATE WETCLOTH_HAVE_FFMPEG=0)
+  target_compile_definitions(wetcloth_app_tests PRIVATE WETCLOTH_HAVE_FFMPEG=0)
+endif()
 
 # wetcloth view (apps/view/): its own executable, each tag one CTest test run under xvfb-run
 # with SDL's software renderer (a 24-bit screen, so the window's pixels are the frame's bytes);

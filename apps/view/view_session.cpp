@@ -271,7 +271,7 @@ std::string ViewSession::verdict_line() const {
     const SimdTarget target = active_simd_target();
     run.simd_target = target.name;
     run.simd_bits = target.vector_bits;
-    run.stages = frame_stages(frame_, 0.0);  // the 8-bit encoding is inside the tiles' time
+    run.stages = frame_stages(frame_, &frame_renderer_.rain_stats());
     const DeviceVerdict v = judge_device(*device_, run, host_ghz_, host_core_count());
     return device_->name + ": " + fixed(v.cycles_per_pixel, 1) + " of " + fixed(v.budget_cycles_per_pixel, 1) +
            " cycles/px, " + (v.fits ? "FITS" : "OVER BUDGET") + ", cut first: " + v.cut_first;
@@ -292,7 +292,7 @@ std::vector<std::string> ViewSession::hud_lines() const {
                     (s.quality.fast_smith ? "on" : "off") + "  wet-rate " + std::to_string(s.wet_shading_rate) +
                     "  static-per-vertex " + (s.static_per_vertex ? "on" : "off"));
     std::string stages = "ms:";
-    for (const StageCost& st : frame_stages(frame_, 0.0)) {
+    for (const StageCost& st : frame_stages(frame_, &frame_renderer_.rain_stats())) {
         if (st.wall_ms <= 0.0 && st.name != "other") continue;
         std::string item = " " + st.name + " " + fixed(st.wall_ms, 2);
         if (stages.size() + item.size() > 64) {
@@ -425,6 +425,8 @@ int run_view(const ViewOptions& o) {
     if (!o.script.empty()) player.load(load_script(o.script));
     Prepared p = prepare(o.scene);
     if (o.time) p.settings.time = *o.time;
+    // The view plays t and holds the pose still: its rain falls on t (README "Rain").
+    p.settings.rain_seconds.reset();
     // A device model renders as the device would: its SIMD width, and its cores up to the host's.
     std::optional<ScopedSimdTarget> simd;
     if (device) {

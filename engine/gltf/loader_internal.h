@@ -228,6 +228,7 @@ private:
     void read_light(int node_index, const tinygltf::Value& ext, const glm::mat4& world);
     void read_extras(const json* extras, const std::string& where);
     void read_scene_extras();
+    void read_rain(const json& rain);
     void finish();
 
     std::string path_;

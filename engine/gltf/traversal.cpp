@@ -3,6 +3,9 @@
 // extras.
 #include "engine/gltf/loader_internal.h"
 
+#include <algorithm>
+#include <cmath>
+#include <iterator>
 #include <limits>
 
 namespace wc::gltf {
@@ -184,9 +187,56 @@ void Loader::read_extras(const json* extras, const std::string& where) {
     }
 }
 
+// The root's extras.rain (README "Rain"): every key optional but at least an object; unknown
+// keys are refused, so a misspelt one is not silently dropped.
+void Loader::read_rain(const json& rain) {
+    if (!rain.is_object()) fail("extras.rain must be an object, got " + quoted(rain.dump()));
+    RainParams& r = scene_.rain;
+    r = RainParams{};
+    r.enabled = true;
+    const auto number = [&](const char* key, double& out) {
+        const json* v = member(rain, key);
+        if (!v) return;
+        if (!v->is_number()) fail(std::string("extras.rain.") + key + " must be a number, got " + quoted(v->dump()));
+        out = v->get<double>();
+    };
+    static const char* const kKeys[] = {"density",    "speed", "wind",     "width",
+                                        "brightness", "seed",  "exposure", "extent"};
+    for (auto it = rain.begin(); it != rain.end(); ++it) {
+        const std::string& key = it.key();
+        if (std::none_of(std::begin(kKeys), std::end(kKeys), [&key](const char* k) { return key == k; }))
+            fail("extras.rain." + key +
+                 ": unknown key (density, speed, wind, width, brightness, seed, exposure, extent)");
+    }
+    number("density", r.density);
+    number("speed", r.speed);
+    number("width", r.width);
+    number("brightness", r.brightness);
+    number("exposure", r.exposure);
+    number("extent", r.extent);
+    if (const json* wind = member(rain, "wind"); wind) {
+        bool ok = wind->is_array() && wind->size() == 3;
+        for (size_t k = 0; ok && k < 3; ++k) {
+            ok = (*wind)[k].is_number();
+            if (ok) r.wind[static_cast<int>(k)] = (*wind)[k].get<double>();
+        }
+        if (!ok) fail("extras.rain.wind must be 3 numbers [x, y, z] in m/s, got " + quoted(wind->dump()));
+    }
+    if (const json* seed = member(rain, "seed"); seed) {
+        // 2.0 counts as an integer; 2.5, -1, strings and integers past 2^31 - 1 do not.
+        const double x = seed->is_number() ? seed->get<double>() : -1.0;
+        if (!(seed->is_number() && std::isfinite(x) && x >= 0.0 && x <= double(kMaxRainSeed) && std::floor(x) == x))
+            fail("extras.rain.seed must be an integer in [0, 2^31 - 1], got " + quoted(seed->dump()));
+        r.seed = seed->is_number_unsigned() ? seed->get<uint64_t>() : static_cast<uint64_t>(x);
+    }
+    if (const std::string problem = rain_params_problem(r); !problem.empty()) fail("extras.rain." + problem);
+}
+
 // The file's extras, then the chosen scene's (which override them).
 void Loader::read_scene_extras() {
     read_extras(member(doc_, "extras"), "extras.");
+    if (const json* extras = member(doc_, "extras"); extras && extras->is_object())
+        if (const json* rain = member(*extras, "rain"); rain) read_rain(*rain);
     if (scene_index_ >= 0) {
         read_extras(member(doc_.at("scenes").at(static_cast<size_t>(scene_index_)), "extras"),
                     "scene " + std::to_string(scene_index_) + " extras.");

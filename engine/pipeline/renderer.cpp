@@ -1,6 +1,7 @@
 #include "engine/pipeline/renderer_impl.h"
 
 #include "engine/core/error.h"
+#include "wetcloth/material/brdf.h"  // kPi
 
 #include <glm/gtc/matrix_inverse.hpp>
 #include <glm/gtc/matrix_transform.hpp>
@@ -80,6 +81,10 @@ void Renderer::Impl::prepare_frame() {
     const FrameSetup setup = make_frame_setup(scene, settings.width, settings.height);
     view_proj = setup.view_proj;
     camera_position = setup.camera_position;
+    proj_y = setup.proj[1][1];
+    // glm::perspective's far plane from the matrix (proj[2][2] = -(f + n) / (f - n), proj[3][2] =
+    // -2 f n / (f - n)); infinitePerspective has proj[2][2] = -1: no far plane.
+    zfar = setup.proj[2][2] > -1.0f ? setup.proj[3][2] / (setup.proj[2][2] + 1.0f) : 0.0f;
     lighting = setup.lighting;
     direct_lighting = lighting;
     direct_lighting.ambient_radiance = glm::vec3(0.0f);
@@ -124,7 +129,8 @@ void Renderer::Impl::begin_frame(Frame& frame) {
     for (TileScratch& s : scratch) {
         s.counters = FrameCounters{};
         s.shade->filled_material = -1;  // the scene's materials may have changed between frames
-        s.raster_ms = s.gather_ms = s.shade_ms = s.write_ms = 0;
+        s.raster_ms = s.gather_ms = s.shade_ms = s.write_ms = s.rain_ms = 0;
+        s.rain = RainTileCounts{};
         s.texture_ms = s.mask_noise_ms = s.threshold_noise_ms = s.brdf_ms = s.probe_ms = 0;
     }
     FrameProfile& prof = frame.profile;
@@ -150,12 +156,60 @@ void Renderer::Impl::run_stages(Frame& frame) {
     merge_bins();
     tm.merge_ms = ms_since(t);
     t = Clock::now();
+    rain_stage();
+    rain_stats.generate_ms = ms_since(t);
+    t = Clock::now();
     parallel_for(0, tiles_x * tiles_y, [&](int tile) { tile_stage(tile, frame); });
     tm.tiles_ms = ms_since(t);
 }
 
+// The frame's streaks (README "Rain"), their radiance, and their tiles' lists. Serial: the
+// streaks' ids, which fix the blending order at every pixel, are their generation order.
+void Renderer::Impl::rain_stage() {
+    rain_stats = RainStats{};
+    rain_tile_list.clear();
+    rain.clear();
+    const RainParams& params = scene.rain;
+    if (!params.enabled) return;
+    rain_stats.enabled = true;
+    // A drop refracts light from a wide cone of the scene (Garg and Nayar 2006), so its radiance
+    // is taken as that of a white Lambertian surface under the frame's lights (ambient plus each
+    // light's irradiance / pi), times the scene's brightness.
+    glm::vec3 radiance = lighting.ambient_radiance;
+    for (int k = 0; k < lighting.light_count; ++k) radiance += lighting.irradiance[k] * (1.0f / kPi);
+    radiance *= float(params.brightness);
+    rain_color[0] = radiance.r, rain_color[1] = radiance.g, rain_color[2] = radiance.b;
+    const float brightest = std::max({radiance.r, radiance.g, radiance.b});
+    RainView rv;
+    rv.view_proj = view_proj;
+    rv.camera_position = camera_position;
+    rv.proj_y = proj_y;
+    rv.zfar = zfar;
+    rv.width = settings.width;
+    rv.height = settings.height;
+    rv.seconds = settings.rain_seconds.value_or(settings.time);
+    // A streak whose most opaque pixel would move a colour by under 1/256 (after exposure: about
+    // one 8-bit step at mid grey) is generated and counted but not drawn. Most of a view's drops
+    // are far, faint ones (the frustum's volume grows with depth cubed): at the defaults this
+    // keeps the drops within about 8 m and cuts the blending by an order of magnitude.
+    const float visible = brightest * scene.exposure;
+    rv.min_alpha = visible > 0.0f ? float(1.0 / 256.0) / visible : 2.0f;
+    RainGenCounts gc;
+    try {
+        generate_rain(params, rv, rain, gc);
+    } catch (const Error& e) {
+        // The cap depends on this frame's view, so it is refused here, naming the scene's file.
+        fail(scene.source + ": " + e.what());
+    }
+    bin_rain(rain, tiles_x, tiles_y, rain_tile_offsets, rain_tile_list);
+    rain_stats.cells = gc.cells;
+    rain_stats.generated = gc.generated;
+    rain_stats.drawn = rain.size();
+    rain_stats.bin_entries = rain_tile_list.size();
+}
+
 // The chunks' and threads' counters, thread times and profile parts into the frame.
-void Renderer::Impl::sum_frame(Frame& frame) const {
+void Renderer::Impl::sum_frame(Frame& frame) {
     FrameCounters total;
     for (const Chunk& c : chunks) total += c.counters;
     FrameTimings& tm = frame.timings;
@@ -166,6 +220,8 @@ void Renderer::Impl::sum_frame(Frame& frame) const {
         tm.gather_thread_ms += s.gather_ms;
         tm.shade_thread_ms += s.shade_ms;
         tm.write_thread_ms += s.write_ms;
+        rain_stats.pixels += s.rain.pixels;
+        rain_stats.blend_thread_ms += s.rain_ms;
         prof.texture_ms += s.texture_ms;
         prof.mask_noise_ms += s.mask_noise_ms;
         prof.threshold_noise_ms += s.threshold_noise_ms;
@@ -187,6 +243,9 @@ void Renderer::render(const RenderSettings& settings, Frame& frame) {
     im.sum_frame(frame);
     frame.timings.total_ms = ms_since(frame_start);
 }
+
+const RainStats& Renderer::rain_stats() const { return impl_->rain_stats; }
+const RainStreaks& Renderer::rain_streaks() const { return impl_->rain; }
 
 const std::vector<uint8_t>& Renderer::render_srgb8(RenderSettings settings, Frame& frame) {
     settings.output = FrameOutput::Srgb8;

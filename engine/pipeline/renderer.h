@@ -3,6 +3,7 @@
 #pragma once
 
 #include "engine/image/frame.h"
+#include "engine/pipeline/rain.h"
 #include "engine/pipeline/settings.h"
 #include "engine/scene/scene.h"
 #include "wetcloth/material/probe.h"
@@ -32,6 +33,11 @@ public:
     // renderer's use) and, per Scene::instances entry, its probe's index or -1 (no probe: the
     // analytic ambient stays). Without this call probe mode renders like analytic.
     void set_probes(std::vector<ProbeView> probes, std::vector<int> instance_probe);
+
+    // The last frame's rain (counters and times; enabled false when the scene has none), and its
+    // streaks (README "Rain").
+    const RainStats& rain_stats() const;
+    const RainStreaks& rain_streaks() const;
 
 private:
     struct Impl;

@@ -114,7 +114,8 @@ struct TileScratch {
     uint32_t block_covered[kBlocksPerTile * kBlocksPerTile];
     uint32_t block_helpers[kBlocksPerTile * kBlocksPerTile];
     FrameCounters counters;
-    double raster_ms = 0, gather_ms = 0, shade_ms = 0, write_ms = 0;
+    RainTileCounts rain;
+    double raster_ms = 0, gather_ms = 0, shade_ms = 0, write_ms = 0, rain_ms = 0;
     double texture_ms = 0, mask_noise_ms = 0, threshold_noise_ms = 0, brdf_ms = 0, probe_ms = 0;
 };
 
@@ -200,11 +201,18 @@ struct Renderer::Impl {
     std::unique_ptr<ThreadArena> arena;
     std::vector<ProbeView> probes;
     std::vector<int> instance_probe;  // per instance, or empty
+    // The frame's rain: its streaks, binned per tile (offsets tiles + 1 into the list), the
+    // streaks' radiance, and what it did.
+    RainStreaks rain;
+    std::vector<uint32_t> rain_tile_offsets, rain_tile_list;
+    float rain_color[3] = {0, 0, 0};
+    RainStats rain_stats;
 
     // Per-frame constants.
     RenderSettings settings;
     glm::mat4 view_proj{1.0f};
     glm::vec3 camera_position{0.0f};
+    float proj_y = 1.0f, zfar = 0.0f;  // the projection's 1 / tan(yfov / 2), far plane (0: infinite)
     AnalyticLighting lighting;
     AnalyticLighting direct_lighting;  // probe batches: the probe's irradiance replaces L_a
     std::vector<WetFrame> wet_frames;  // per material
@@ -220,7 +228,7 @@ struct Renderer::Impl {
     void prepare_frame();
     void begin_frame(Frame& frame);
     void run_stages(Frame& frame);
-    void sum_frame(Frame& frame) const;
+    void sum_frame(Frame& frame);
 
     // Front end (front_end.cpp).
     void vertex_stage();
@@ -231,6 +239,7 @@ struct Renderer::Impl {
     void clip_and_bin(Chunk& chunk, const std::array<glm::vec4, 3>& clip, CullMode cull, uint32_t source,
                       uint32_t instance, uint32_t mesh_triangle);
     void merge_bins();
+    void rain_stage();  // the frame's streaks, binned to tiles (renderer.cpp)
 
     // Tile stage (tile_stage.cpp).
     void tile_stage(int tile, Frame& frame);
@@ -241,6 +250,7 @@ struct Renderer::Impl {
     template <auto Gather>
     void gather_visible(TileScratch& s, const TileRegion& region, const SetupTriangle* const* bin, uint32_t count,
                         GatherCounts& gc, Frame& frame);
+    void rain_tile(TileScratch& s, int tile_index, const TileRegion& region, Frame& frame);
     void resolve_tile(TileScratch& s, const TileRegion& region, Frame& frame);
 
     // One shading batch (batch_shading.cpp).

@@ -39,6 +39,8 @@ void validate_settings(const RenderSettings& s) {
     if (s.wet_shading_rate != 1 && s.wet_shading_rate != 2) fail("wet shading rate must be 1 or 2");
     if (s.static_per_vertex && s.wet_shading_rate != 1)
         fail("the static term per vertex applies to the per-pixel mask only (wet shading rate 1)");
+    if (s.rain_seconds && !(std::isfinite(*s.rain_seconds) && std::fabs(*s.rain_seconds) <= 1e7))
+        fail("rain clock must be a finite number of seconds within 1e7");
 }
 
 }  // namespace wc

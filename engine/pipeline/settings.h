@@ -5,6 +5,7 @@
 #include "wetcloth/material/probe.h"
 #include "wetcloth/material/shade.h"
 
+#include <optional>
 #include <string>
 
 namespace wc {
@@ -52,6 +53,10 @@ struct RenderSettings {
     // vertex") evaluated once per vertex of wet meshes and interpolated, instead of per pixel.
     // Per-pixel mask only (refused with wet_shading_rate 2).
     bool static_per_vertex = false;
+    // The rain's clock in seconds (README "Rain"): drops fall at the scene's speed in m/s of it.
+    // Unset: the wetting time t, read as seconds. The apps set the animation's seconds when a
+    // scene is posed.
+    std::optional<double> rain_seconds;
 };
 
 // Validates settings (sizes 1..kMaxImageSide, finite time >= 0, threads >= 0); throws wc::Error.

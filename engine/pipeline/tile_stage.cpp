@@ -33,7 +33,25 @@ void Renderer::Impl::tile_stage(int tile_index, Frame& frame) {
     const SetupTriangle* const* bin = tile_triangles.data() + begin;  // data(): the list may be empty
     raster_tile(s, region, bin, count, frame);
     gather_tile(s, region, bin, count, frame);
+    if (!rain_tile_list.empty()) rain_tile(s, tile_index, region, frame);
     resolve_tile(s, region, frame);
+}
+
+// The tile's streaks over its shaded colours, after the opaque pass: depth-tested, not written.
+void Renderer::Impl::rain_tile(TileScratch& s, int tile_index, const TileRegion& region, Frame& frame) {
+    const uint32_t begin = rain_tile_offsets[size_t(tile_index)];
+    const uint32_t count = rain_tile_offsets[size_t(tile_index) + 1] - begin;
+    if (count == 0) return;
+    const auto start = Clock::now();
+    const float background[3] = {lighting.ambient_radiance.r, lighting.ambient_radiance.g, lighting.ambient_radiance.b};
+    float block_max[kBlocksPerTile * kBlocksPerTile];
+    rain_block_max_depth(region, s.depth, block_max);
+    const auto blend = settings.kernels == KernelPath::Simd ? rain_tile_simd : rain_tile_reference;
+    blend(rain, rain_tile_list.data() + begin, count, region, rain_color, background, s.depth, block_max, s.ids,
+          s.color_r, s.color_g, s.color_b, s.rain);
+    const double ms = ms_since(start);
+    s.rain_ms += ms;
+    if (settings.profile) spread_over_tile(region, ms, frame);
 }
 
 // Visibility: depth (far plane) and triangle ids, then every binned triangle; marks the bin

@@ -65,7 +65,7 @@ struct DeviceVerdict {
 };
 
 // The models applied to a run. core_factor: device cycles = wall ms x threads x host_ghz x 1e6 x
-// core_factor for the parallel work; a serial part (bin merge, sRGB conversion, frame set-up)
+// core_factor for the parallel work; a serial part (bin merge, frame set-up, skinning)
 // holds every device core for its time, so it counts wall ms x device cores instead. llvm-mca
 // (device.mca set): as the header says; cycles_per_pixel, fits and cut_first then follow it.
 DeviceVerdict judge_device(const DeviceProfile& device, const ProfileResult& run, double host_ghz, int host_cores);

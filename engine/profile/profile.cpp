@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <optional>
 
 namespace wc {
@@ -21,10 +22,14 @@ double median_of(std::vector<double> v) {
     return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
-std::vector<StageCost> frame_stages(const Frame& frame, double srgb_ms) {
+std::vector<StageCost> frame_stages(const Frame& frame, const RainStats* rain) {
     const FrameTimings& t = frame.timings;
     const FrameProfile& p = frame.profile;
-    const double thread_sum = t.raster_thread_ms + t.gather_thread_ms + t.shade_thread_ms + t.write_thread_ms;
+    const bool rained = rain && rain->enabled;
+    const double rain_thread_ms = rained ? rain->blend_thread_ms : 0.0;
+    const double rain_generate_ms = rained ? rain->generate_ms : 0.0;
+    const double thread_sum =
+        t.raster_thread_ms + t.gather_thread_ms + t.shade_thread_ms + t.write_thread_ms + rain_thread_ms;
     // Thread-ms of the tile stage -> its wall time.
     const double scale = thread_sum > 0.0 ? t.tiles_ms / thread_sum : 0.0;
     std::vector<StageCost> s;
@@ -52,11 +57,25 @@ std::vector<StageCost> frame_stages(const Frame& frame, double srgb_ms) {
         s.push_back(
             {"shading", "tiles; not split (the pipeline gave no FrameProfile parts)", t.shade_thread_ms * scale});
     }
-    double resolve = t.write_thread_ms * scale + srgb_ms;
+    if (rained) {
+        const double ms = rain_generate_ms + rain_thread_ms * scale;
+        char note[320];
+        std::snprintf(note, sizeof note,
+                      "generation (parallel over cell layers) + binning (one thread), then tile blending: %llu "
+                      "streaks generated, %llu drawn, %llu pixels blended; %.1f ns wall per streak generated, %.2f "
+                      "thread-ns per pixel blended",
+                      (unsigned long long)rain->generated, (unsigned long long)rain->drawn,
+                      (unsigned long long)rain->pixels,
+                      rain->generated ? rain_generate_ms * 1e6 / double(rain->generated) : 0.0,
+                      rain->pixels ? rain_thread_ms * 1e6 / double(rain->pixels) : 0.0);
+        // Generation runs on every thread (one task per cell layer); the one-thread binning after it
+        // is a small part, not split out, so none of the stage counts as serial.
+        s.push_back({"rain", note, ms, 0.0});
+    }
+    double resolve = t.write_thread_ms * scale;
     if (thread_sum <= 0.0) resolve += t.tiles_ms;  // nothing timed inside the tiles: background fill only
-    s.push_back({"resolve+output", "tiles' resolve, encoding 8-bit sRGB (+ a conversion pass for a linear frame)",
-                 resolve, srgb_ms});
-    const double other = t.total_ms - (t.vertex_ms + t.setup_bin_ms + t.merge_ms + t.tiles_ms);
+    s.push_back({"resolve+output", "tiles' resolve, encoding 8-bit sRGB", resolve});
+    const double other = t.total_ms - (t.vertex_ms + t.setup_bin_ms + t.merge_ms + t.tiles_ms + rain_generate_ms);
     s.push_back({"other", "frame set-up, counter sums (total_ms - timed stages), one thread", other, other});
     return s;
 }
@@ -82,17 +101,17 @@ ProfileResult profile_scene(const Scene& scene, const ProfileRequest& request) {
     Frame frame;
     for (int i = 0; i < request.warmup; ++i) renderer.render(settings, frame);
     std::vector<std::vector<StageCost>> stages;
-    std::vector<double> frame_ms, total_ms, srgb_ms;
+    std::vector<double> frame_ms, total_ms;
     std::vector<std::vector<float>> block_ns;
+    std::vector<RainStats> rain;
     ProfileResult r;
     for (int i = 0; i < request.frames; ++i) {
         PoseTimings pose;
         if (request.animation >= 0) pose = pose_scene(posed, request.animation, request.anim_seconds);
         const double pose_ms = pose.nodes_ms + pose.skinning_ms;
         renderer.render(settings, frame);
-        // The 8-bit encoding is inside the tiles' resolve (their write time): no pass after.
-        const double srgb = 0.0;
-        stages.push_back(frame_stages(frame, srgb));
+        stages.push_back(frame_stages(frame, &renderer.rain_stats()));
+        rain.push_back(renderer.rain_stats());
         if (request.animation >= 0) {
             const double ns = pose.skinned_vertices ? pose_ms * 1e6 / double(pose.skinned_vertices) : 0.0;
             stages.back().insert(stages.back().begin(), {"skinning",
@@ -103,8 +122,7 @@ ProfileResult profile_scene(const Scene& scene, const ProfileRequest& request) {
             r.skinned_vertices = pose.skinned_vertices;
         }
         total_ms.push_back(frame.timings.total_ms + pose_ms);
-        srgb_ms.push_back(srgb);
-        frame_ms.push_back(frame.timings.total_ms + pose_ms + srgb);
+        frame_ms.push_back(frame.timings.total_ms + pose_ms);
         std::vector<float> ns(frame.profile.blocks.size());
         for (size_t b = 0; b < ns.size(); ++b) ns[b] = frame.profile.blocks[b].time_ns;
         block_ns.push_back(std::move(ns));
@@ -127,9 +145,9 @@ ProfileResult profile_scene(const Scene& scene, const ProfileRequest& request) {
     std::sort(order.begin(), order.end(), [&](size_t a, size_t b) { return frame_ms[a] < frame_ms[b]; });
     const size_t mid = order[(order.size() - 1) / 2];
     r.stages = stages[mid];
+    r.rain = rain[mid];
     r.frame_ms = frame_ms[mid];
     r.total_ms = total_ms[mid];
-    r.srgb_ms = srgb_ms[mid];
     for (size_t b = 0; b < r.profile.blocks.size(); ++b) {
         std::vector<double> v;
         for (const auto& ns : block_ns)

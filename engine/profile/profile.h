@@ -25,11 +25,12 @@ struct StageCost {
     double serial_ms = 0.0;  // the part of wall_ms that runs on one thread (the others idle)
 };
 
-// The stages of one profiled frame, in frame wall time. srgb_ms is the 8-bit conversion the
-// caller timed after the frame; it is added to "resolve+output". The last stage, "other", is
-// total_ms minus the timed front-end and tile stages (frame set-up, counter sums), so the stages
-// add up to total_ms + srgb_ms exactly.
-std::vector<StageCost> frame_stages(const Frame& frame, double srgb_ms);
+// The stages of one profiled frame, in frame wall time. An 8-bit frame is encoded inside the
+// tiles' resolve, so "resolve+output" holds it. The last stage, "other", is total_ms minus the
+// timed front-end and tile stages (frame set-up, counter sums), so the stages add up to total_ms
+// exactly. With `rain` enabled, a stage "rain": the streaks' generation (parallel) and binning,
+// and their blending in the tiles (whose thread time joins the tile stage's sum).
+std::vector<StageCost> frame_stages(const Frame& frame, const RainStats* rain = nullptr);
 
 // The ways a profile can be told to render.
 struct ProfileRequest {
@@ -51,15 +52,15 @@ struct ProfileResult {
     std::string simd_target;
     int simd_bits = 0;
     FrameCounters counters;  // deterministic: identical in every frame
-    // The median frame (by total_ms + srgb_ms; the lower middle one for an even count): its
-    // stages, which add up to its time.
+    // The median frame (by frame_ms; the lower middle one for an even count): its stages, which
+    // add up to its time.
     std::vector<StageCost> stages;
-    double frame_ms = 0.0;           // its total_ms + srgb_ms
+    double frame_ms = 0.0;           // its total_ms + the pose (skinning stage), if any
     double total_ms = 0.0;           // its pipeline total_ms
-    double srgb_ms = 0.0;            // its sRGB conversion
     bool shade_split = false;        // the pipeline filled FrameProfile's shading parts
     bool static_per_vertex = false;  // the static term came from the vertices (one 3D sample a pixel)
     uint64_t skinned_vertices = 0;   // per frame, when the request poses an animation
+    RainStats rain;                  // the median frame's rain (enabled false: the scene has none)
     FrameProfile profile;            // the last frame's blocks, time_ns the per-block median
 };
 

@@ -84,7 +84,6 @@ ojson run_json(const ProfileResult& r, const HostInfo& host, const std::string& 
     run["frames"] = r.frames;
     run["frame_ms"] = r.frame_ms;
     run["pipeline_total_ms"] = r.total_ms;
-    run["srgb_ms"] = r.srgb_ms;
     run["shading_split"] = r.shade_split;
     ojson stages = ojson::array();
     double sum = 0.0;
@@ -103,6 +102,16 @@ ojson run_json(const ProfileResult& r, const HostInfo& host, const std::string& 
     ojson counters;
     for (const CounterRow& c : kCounters) counters[c.name] = r.counters.*c.field;
     run["counters"] = counters;
+    if (r.rain.enabled) {
+        // The rain stage's own counters (README "Rain"), deterministic as the frame's.
+        run["rain"] = {{"cells", r.rain.cells},
+                       {"streaks_generated", r.rain.generated},
+                       {"streaks_drawn", r.rain.drawn},
+                       {"bin_entries", r.rain.bin_entries},
+                       {"pixels_blended", r.rain.pixels},
+                       {"generate_ms", r.rain.generate_ms},
+                       {"blend_thread_ms", r.rain.blend_thread_ms}};
+    }
     run["heatmap"] = heatmap_field;
     return run;
 }
@@ -177,8 +186,8 @@ std::string format_stages(const ProfileResult& r, const HostInfo& host) {
              r.threads, r.threads == 1 ? "" : "s", r.simd_target.c_str(), r.simd_bits, r.frames,
              r.frames == 1 ? "" : "s");
     s += fmt("Host: %s, %d cores, %.2f GHz assumed for cycles\n", host.cpu.c_str(), host.cores, host.clock_ghz);
-    s += fmt("Frame time %.3f ms = pipeline %.3f ms + sRGB conversion %.3f ms; %llu shaded pixels\n\n", r.frame_ms,
-             r.total_ms, r.srgb_ms, (unsigned long long)r.counters.shaded_pixels);
+    s += fmt("Frame time %.3f ms (pipeline %.3f ms, 8-bit sRGB encoded in the tiles); %llu shaded pixels\n\n",
+             r.frame_ms, r.total_ms, (unsigned long long)r.counters.shaded_pixels);
     s += "Stages (wall time; per-tile stages scaled from thread time to the tile stage's wall time)\n";
     s += fmt("  %-16s %10s %7s %13s %15s\n", "stage", "wall ms", "share", "ns/shaded px", "core cyc/sh px");
     double sum = 0.0;
@@ -292,6 +301,11 @@ std::string report_json(const ProfileResult& r, const HostInfo& host, const std:
 
 std::string format_report(const ProfileResult& r, const HostInfo& host, const std::vector<DeviceVerdict>& verdicts) {
     std::string s = format_stages(r, host) + format_counters(r.counters);
+    if (r.rain.enabled)
+        s += fmt("  %-24s %14llu  %-24s %14llu\n  %-24s %14llu  %-24s %14llu\n", "rain_streaks_generated",
+                 (unsigned long long)r.rain.generated, "rain_streaks_drawn", (unsigned long long)r.rain.drawn,
+                 "rain_bin_entries", (unsigned long long)r.rain.bin_entries, "rain_pixels",
+                 (unsigned long long)r.rain.pixels);
     for (const DeviceVerdict& v : verdicts) s += format_device(v);
     if (!verdicts.empty()) s += std::string("\nThe device verdicts are ") + kModelStatement + ".\n";
     return s;

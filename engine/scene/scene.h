@@ -3,6 +3,7 @@
 #pragma once
 
 #include "engine/scene/animation.h"
+#include "engine/scene/rain.h"
 #include "engine/scene/texture.h"
 #include "wetcloth/material/wet_params.h"
 
@@ -106,6 +107,7 @@ struct Scene {
     std::vector<SceneNode> nodes;      // every glTF node (pose_scene's hierarchy); empty for built-in scenes
     std::vector<Skin> skins;
     std::vector<Animation> animations;
+    RainParams rain;  // root extras.rain (README "Rain"); enabled false: no rain
 
     Bounds world_bounds() const;
 };

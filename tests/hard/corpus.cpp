@@ -753,6 +753,34 @@ std::vector<Case> hostile_cases() {
           },
           {"exposure"});
 
+    // ---- The root's extras.rain (README "Rain") --------------------------------------------
+    const auto rain = [&t](const std::string& name, const json& value, const std::string& key) {
+        t.doc(name, "extras.rain " + value.dump(),
+              [&](Doc& d) {
+                  d.doc["extras"] = {{"rain", value}};
+              },
+              {"extras.rain" + key});
+    };
+    rain("rain_not_object", "heavy", "");
+    rain("rain_array", json::array({100, 8}), "");
+    rain("rain_density_negative", {{"density", -1}}, ".density");
+    rain("rain_density_null", {{"density", nullptr}}, ".density");
+    rain("rain_density_huge", {{"density", 1e300}}, ".density");
+    rain("rain_density_string", {{"density", "100"}}, ".density");
+    rain("rain_speed_above", {{"speed", 100.5}}, ".speed");
+    rain("rain_width_zero", {{"width", 0}}, ".width");
+    rain("rain_width_above", {{"width", 0.5}}, ".width");
+    rain("rain_brightness_huge", {{"brightness", 1e39}}, ".brightness");
+    rain("rain_exposure_zero", {{"exposure", 0}}, ".exposure");
+    rain("rain_extent_huge", {{"extent", 1e6}}, ".extent");
+    rain("rain_wind_short", {{"wind", {1, 0}}}, ".wind");
+    rain("rain_wind_nested", {{"wind", {{1}, 0, 0}}}, ".wind");
+    rain("rain_wind_huge", {{"wind", {1e5, 0, 0}}}, ".wind");
+    rain("rain_seed_fraction", {{"seed", 2.5}}, ".seed");
+    rain("rain_seed_negative", {{"seed", -3}}, ".seed");
+    rain("rain_seed_past_int", {{"seed", 4294967296.0}}, ".seed");
+    rain("rain_unknown_key", {{"density", 10}, {"dencity", 10}}, ".dencity");
+
     // ---- URIs ----------------------------------------------------------------------------
     const std::vector<File> outside = {{"outside.bin", base.bin}};
     const auto files_in_sub = [&](const std::string& name, const std::string& uri, std::vector<std::string> fragments) {
@@ -978,6 +1006,26 @@ std::vector<Case> valid_cases(const std::string& shared_dir) {
         d.doc["nodes"] = {{{"mesh", 0}, {"children", {1}}},
                           {{"mesh", 0}, {"matrix", {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 2, 0, 0, 1}}}};
         add_text("seed_modes", "strip, fan, lines, two materials, two nodes", d.inline_text());
+    }
+    {
+        // Rain over the base triangle: the defaults at a moderate density, and every key at the
+        // edge of its range over a short extent and exposure (1 s at 170 m/s would sweep 21011
+        // cells: over the per-frame cap, refused at render).
+        Doc d;
+        d.doc["extras"] = {{"rain", {{"density", 50}, {"seed", 7}}}};
+        add_text("seed_rain", "extras.rain at density 50", d.inline_text());
+        Doc e;
+        e.doc["extras"] = {{"rain",
+                            {{"density", 2000},
+                             {"speed", 100},
+                             {"wind", {-100, 100, 100}},
+                             {"width", 0.1},
+                             {"brightness", 1000},
+                             {"seed", 2147483647},
+                             {"exposure", 0.01},
+                             {"extent", 1.5}}}};
+        add_text("seed_rain_extreme", "extras.rain at its ranges' edges, extent 1.5 m, exposure 0.01 s",
+                 e.inline_text());
     }
     {
         // Two joints, eight influences (JOINTS_1/WEIGHTS_1 with normalized unsigned short

@@ -752,6 +752,70 @@ TEST_CASE("hostile: bad wet_cloth values and unknown fields", "[scene][hostile]"
     require_error(colour.write(dir, "colour"), {"'cotton'", "baseColorFactor"});
 }
 
+TEST_CASE("synthetic: extras.rain loads every key, and defaults the rest", "[scene][synthetic][rain]") {
+    const fs::path dir = temp("rain");
+    Synth none;
+    REQUIRE(!wc::load_gltf(none.write(dir, "none")).rain.enabled);
+    Synth s;
+    s.doc["extras"] = {{"rain",
+                        {{"density", 120},
+                         {"speed", 6.5},
+                         {"wind", {1.0, 0.0, -0.5}},
+                         {"width", 0.003},
+                         {"brightness", 1.5},
+                         {"seed", 2147483647},
+                         {"exposure", 0.02},
+                         {"extent", 12}}}};
+    const wc::RainParams r = wc::load_gltf(s.write(dir, "all")).rain;
+    REQUIRE(r.enabled);
+    REQUIRE(r.density == 120.0);
+    REQUIRE(r.speed == 6.5);
+    REQUIRE(r.wind == glm::dvec3(1.0, 0.0, -0.5));
+    REQUIRE(r.width == 0.003);
+    REQUIRE(r.brightness == 1.5);
+    REQUIRE(r.seed == 2147483647ull);
+    REQUIRE(r.exposure == 0.02);
+    REQUIRE(r.extent == 12.0);
+    Synth few;
+    few.doc["extras"] = {{"rain", {{"density", 3}}}};
+    const wc::RainParams d = wc::load_gltf(few.write(dir, "few")).rain;
+    const wc::RainParams defaults;
+    REQUIRE(d.enabled);
+    REQUIRE(d.density == 3.0);
+    REQUIRE(d.speed == defaults.speed);
+    REQUIRE(d.width == defaults.width);
+    REQUIRE(d.seed == 0);
+}
+
+TEST_CASE("hostile: bad extras.rain values", "[scene][hostile][rain]") {
+    const fs::path dir = temp("rainbad");
+    const auto with_rain = [&](json rain, const std::string& name) {
+        Synth s;
+        s.doc["extras"] = {{"rain", rain}};
+        return s.write(dir, name);
+    };
+    require_error(with_rain({{"density", -1}}, "negative"), {"extras.rain.density", "-1"});
+    require_error(with_rain({{"density", 1e9}}, "absurd"), {"extras.rain.density", "2000"});
+    require_error(with_rain({{"density", nullptr}}, "null"), {"extras.rain.density", "number"});
+    require_error(with_rain({{"density", "heavy"}}, "string"), {"extras.rain.density", "number"});
+    require_error(with_rain({{"width", 0}}, "width0"), {"extras.rain.width"});
+    require_error(with_rain({{"width", -0.001}}, "widthneg"), {"extras.rain.width"});
+    require_error(with_rain({{"seed", 1.5}}, "seedfrac"), {"extras.rain.seed", "integer"});
+    require_error(with_rain({{"seed", -3}}, "seedneg"), {"extras.rain.seed", "integer"});
+    require_error(with_rain({{"seed", "7"}}, "seedstr"), {"extras.rain.seed", "integer"});
+    require_error(with_rain({{"seed", 1e300}}, "seedhuge"), {"extras.rain.seed", "integer"});
+    require_error(with_rain({{"seed", 2147483648.0}}, "seedbig"), {"extras.rain.seed", "integer"});
+    require_error(with_rain({{"seed", 4294967301}}, "seedint"), {"'rain'/'seed'", "out of range"});
+    require_error(with_rain({{"wind", {1, 2}}}, "wind2"), {"extras.rain.wind", "3 numbers"});
+    require_error(with_rain({{"wind", {1, 2, 1e6}}}, "windbig"), {"extras.rain.wind"});
+    require_error(with_rain({{"speed", -2}}, "speed"), {"extras.rain.speed"});
+    require_error(with_rain({{"exposure", 0}}, "exposure"), {"extras.rain.exposure"});
+    require_error(with_rain({{"extent", 1e4}}, "extent"), {"extras.rain.extent"});
+    require_error(with_rain({{"brightness", -1}}, "bright"), {"extras.rain.brightness"});
+    require_error(with_rain({{"densty", 5}}, "typo"), {"extras.rain.densty", "unknown key"});
+    require_error(with_rain(json::array({1}), "array"), {"extras.rain", "object"});
+}
+
 TEST_CASE("hostile: GLB containers with bad lengths", "[scene][hostile]") {
     const fs::path dir = temp("glb");
     const Synth synth;

@@ -207,6 +207,9 @@ TEST_CASE("corpus: the valid seeds and the stress cases load and render a finite
         const double seconds = seconds_since(start);
         for (float x : frame.rgb) REQUIRE(std::isfinite(x));
         CHECK(frame.counters.triangles_in > 0);
+        // A rain seed's rain is drawn (not refused, not empty): the fuzzer starts from frames
+        // that reach the rain stage.
+        if (s.rain.enabled) CHECK(renderer.rain_stats().generated > 0);
         CHECK(seconds < kSecondsLimit);
     }
 }

@@ -176,11 +176,11 @@ TEST_CASE("profile: the counters keep the pipeline's identities and the blocks a
 
 TEST_CASE("profile: the stage times add up to the frame", "[profile]") {
     wc::Frame f = render_profiled(320, 240, 2);
-    // One frame: the stages (with "other") are exactly total + sRGB.
-    std::vector<wc::StageCost> one = wc::frame_stages(f, 0.25);
+    // One frame: the stages (with "other") are exactly its total.
+    std::vector<wc::StageCost> one = wc::frame_stages(f);
     double sum = 0.0;
     for (const wc::StageCost& s : one) sum += s.wall_ms;
-    CHECK(sum == Approx(f.timings.total_ms + 0.25).epsilon(1e-9));
+    CHECK(sum == Approx(f.timings.total_ms).epsilon(1e-9));
     CHECK(one.front().name == "vertex");
     CHECK(one.back().name == "other");
 
