@@ -27,6 +27,7 @@ struct Chain {
     int levels = 0;
     float size[kMaxChainLevels] = {};
     int last[kMaxChainLevels] = {};
+    int32_t floats[kMaxChainLevels] = {};  // a face's floats, size * size * 3
     const float* face[kMaxChainLevels][kCubeFaces] = {};
 };
 }  // namespace probe_simd_detail
@@ -126,25 +127,39 @@ HWY_INLINE void Bilinear(DF df, const Chain& chain, VI level, VI face, VF s, VF 
     hn::Store(hn::Mul(hn::Add(row1, x0), three), di, idx[2]);
     hn::Store(hn::Mul(hn::Add(row1, x1), three), di, idx[3]);
     hn::Store(face, di, faces);
-    HWY_ALIGN float tex[4][3][kMaxLanes];
+    // Each texel's three floats by one 16-byte copy into a lane-interleaved row per corner
+    // (its fourth float, the next texel's red, is not used), then split into channels by
+    // LoadInterleaved4: a third of the per-lane loads and stores of three floats each, the same
+    // values. A texel whose 16 bytes would pass its face's end (the last one, a 1x1 level) is
+    // copied by floats; a missing face gives zeros.
+    HWY_ALIGN float quad[4][4 * kMaxLanes];
     for (size_t j = 0; j < N; ++j) {
         const float* f = chain.face[lev[j]][faces[j]];
+        const int32_t end = chain.floats[lev[j]];
         for (int c = 0; c < 4; ++c) {
-            const float* p = f ? f + idx[c][j] : nullptr;
-            tex[c][0][j] = p ? p[0] : 0.0f;
-            tex[c][1][j] = p ? p[1] : 0.0f;
-            tex[c][2][j] = p ? p[2] : 0.0f;
+            float* q = &quad[c][4 * j];
+            const int32_t at = idx[c][j];
+            if (f && at + 4 <= end) {
+                std::memcpy(q, f + at, 4 * sizeof(float));
+            } else {
+                q[0] = f ? f[at] : 0.0f, q[1] = f ? f[at + 1] : 0.0f, q[2] = f ? f[at + 2] : 0.0f, q[3] = 0.0f;
+            }
         }
     }
+    VF r00, g00, b00, r10, g10, b10, r01, g01, b01, r11, g11, b11, unused;
+    hn::LoadInterleaved4(df, quad[0], r00, g00, b00, unused);
+    hn::LoadInterleaved4(df, quad[1], r10, g10, b10, unused);
+    hn::LoadInterleaved4(df, quad[2], r01, g01, b01, unused);
+    hn::LoadInterleaved4(df, quad[3], r11, g11, b11, unused);
     const VF gx = hn::Sub(one, fx), gy = hn::Sub(one, fy);
-    const auto blend = [&](int c) {
-        const VF top = hn::Add(hn::Mul(hn::Load(df, tex[0][c]), gx), hn::Mul(hn::Load(df, tex[1][c]), fx));
-        const VF bottom = hn::Add(hn::Mul(hn::Load(df, tex[2][c]), gx), hn::Mul(hn::Load(df, tex[3][c]), fx));
+    const auto blend = [&](VF t00, VF t10, VF t01, VF t11) {
+        const VF top = hn::Add(hn::Mul(t00, gx), hn::Mul(t10, fx));
+        const VF bottom = hn::Add(hn::Mul(t01, gx), hn::Mul(t11, fx));
         return hn::Add(hn::Mul(top, gy), hn::Mul(bottom, fy));
     };
-    out_x = blend(0);
-    out_y = blend(1);
-    out_z = blend(2);
+    out_x = blend(r00, r10, r01, r11);
+    out_y = blend(g00, g10, g01, g11);
+    out_z = blend(b00, b10, b01, b11);
 }
 
 // probe.cpp's sample_cube_lod: c0 where the fraction is 0, else c0 (1 - f) + c1 f.
@@ -216,16 +231,29 @@ HWY_INLINE void SplitSum(DF df, const EnvBrdfLut& lut, VF n_dot_v, VF roughness,
     const float* base = &lut.scale_bias[0].x;
     const VI k00 = hn::Mul(hn::Add(r0, i0), two), k10 = hn::Mul(hn::Add(r0, i1), two);
     const VI k01 = hn::Mul(hn::Add(r1, i0), two), k11 = hn::Mul(hn::Add(r1, i1), two);
+    // Each entry's (scale, bias) pair by one 8-byte copy a lane and corner into interleaved
+    // rows, split by LoadInterleaved2 (as Bilinear's texels).
+    const size_t N = hn::Lanes(df);
+    HWY_ALIGN int32_t k[4][kMaxLanes];
+    hn::Store(k00, di, k[0]);
+    hn::Store(k10, di, k[1]);
+    hn::Store(k01, di, k[2]);
+    hn::Store(k11, di, k[3]);
+    HWY_ALIGN float pairs[4][2 * kMaxLanes];
+    for (size_t j = 0; j < N; ++j)
+        for (int c = 0; c < 4; ++c) std::memcpy(&pairs[c][2 * j], base + k[c][j], 2 * sizeof(float));
+    VF s00, b00, s10, b10, s01, b01, s11, b11;
+    hn::LoadInterleaved2(df, pairs[0], s00, b00);
+    hn::LoadInterleaved2(df, pairs[1], s10, b10);
+    hn::LoadInterleaved2(df, pairs[2], s01, b01);
+    hn::LoadInterleaved2(df, pairs[3], s11, b11);
     const VF gx = hn::Sub(one, fx), gy = hn::Sub(one, fy);
-    const auto blend = [&](int c) {
-        const VI off = hn::Set(di, c);
-        const VF e00 = hn::GatherIndex(df, base, hn::Add(k00, off)), e10 = hn::GatherIndex(df, base, hn::Add(k10, off));
-        const VF e01 = hn::GatherIndex(df, base, hn::Add(k01, off)), e11 = hn::GatherIndex(df, base, hn::Add(k11, off));
+    const auto blend = [&](VF e00, VF e10, VF e01, VF e11) {
         return hn::Add(hn::Mul(hn::Add(hn::Mul(e00, gx), hn::Mul(e10, fx)), gy),
                        hn::Mul(hn::Add(hn::Mul(e01, gx), hn::Mul(e11, fx)), fy));
     };
-    scale = blend(0);
-    bias = blend(1);
+    scale = blend(s00, s10, s01, s11);
+    bias = blend(b00, b10, b01, b11);
 }
 
 // probe.cpp's env_brdf_analytic (Karis 2014); exp2 per lane through std::exp2.
@@ -420,6 +448,7 @@ void probe_lighting_batch_simd(const ProbeView& probe, const ProbeInputs& in, fl
             const size_t need = usable ? size_t(level.size) * size_t(level.size) * 3 : 0;
             for (const std::vector<float>& f : level.face) usable = usable && f.size() >= need;
             for (int f = 0; f < kCubeFaces; ++f) chain.face[i][f] = usable ? level.face[f].data() : nullptr;
+            chain.floats[i] = int32_t(need);
         }
     }
     HWY_DYNAMIC_DISPATCH(ProbeBatch)(probe, chain, in, r, g, b);
