@@ -106,11 +106,21 @@ HWY_INLINE void Bilinear(DF df, const Chain& chain, VI level, VI face, VF s, VF 
     const size_t N = hn::Lanes(df);
     HWY_ALIGN int32_t lev[kMaxLanes];
     hn::Store(level, di, lev);
-    HWY_ALIGN float sizes[kMaxLanes];
-    HWY_ALIGN int32_t lasts[kMaxLanes];
-    for (size_t j = 0; j < N; ++j) sizes[j] = chain.size[lev[j]], lasts[j] = chain.last[lev[j]];
-    const VF fsize = hn::Load(df, sizes);
-    const VI last = hn::Load(di, lasts);
+    // The lanes' level sizes: one permute of the chain's table when it fits a vector (every
+    // x86 chain of up to 16 levels on AVX-512), else per-lane loads.
+    VF fsize;
+    VI last;
+    if (size_t(chain.levels) <= N && N <= size_t(probe_simd_detail::kMaxChainLevels)) {
+        const auto index = hn::IndicesFromVec(di, level);
+        fsize = hn::TableLookupLanes(hn::LoadU(df, chain.size), hn::IndicesFromVec(df, level));
+        last = hn::TableLookupLanes(hn::LoadU(di, chain.last), index);
+    } else {
+        HWY_ALIGN float sizes[kMaxLanes];
+        HWY_ALIGN int32_t lasts[kMaxLanes];
+        for (size_t j = 0; j < N; ++j) sizes[j] = chain.size[lev[j]], lasts[j] = chain.last[lev[j]];
+        fsize = hn::Load(df, sizes);
+        last = hn::Load(di, lasts);
+    }
     const VF half = hn::Set(df, 0.5f), one = hn::Set(df, 1.0f);
     const VF u = hn::Sub(hn::Mul(s, fsize), half), v = hn::Sub(hn::Mul(t, fsize), half);
     const VF u0 = hn::Floor(u), v0 = hn::Floor(v);
