@@ -111,9 +111,8 @@ HWY_INLINE void Bilinear(DF df, const Chain& chain, VI level, VI face, VF s, VF 
     VF fsize;
     VI last;
     if (size_t(chain.levels) <= N && N <= size_t(probe_simd_detail::kMaxChainLevels)) {
-        const auto index = hn::IndicesFromVec(di, level);
         fsize = hn::TableLookupLanes(hn::LoadU(df, chain.size), hn::IndicesFromVec(df, level));
-        last = hn::TableLookupLanes(hn::LoadU(di, chain.last), index);
+        last = hn::TableLookupLanes(hn::LoadU(di, chain.last), hn::IndicesFromVec(di, level));
     } else {
         HWY_ALIGN float sizes[kMaxLanes];
         HWY_ALIGN int32_t lasts[kMaxLanes];

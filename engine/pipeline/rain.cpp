@@ -323,19 +323,19 @@ void generate_rain(const RainParams& rain, const RainView& view, RainStreaks& ou
 void bin_rain(const RainStreaks& s, int tiles_x, int tiles_y, std::vector<uint32_t>& offsets,
               std::vector<uint32_t>& list) {
     const size_t tiles = size_t(tiles_x) * size_t(tiles_y);
-    offsets.assign(tiles + 1, 0);
-    for (size_t n = 0; n < s.size(); ++n)
+    // f(tile) for every tile streak n's bounds touch.
+    const auto for_each_tile = [&](size_t n, auto&& f) {
         for (int ty = s.min_y[n] / kTileSize; ty <= s.max_y[n] / kTileSize; ++ty)
             for (int tx = s.min_x[n] / kTileSize; tx <= s.max_x[n] / kTileSize; ++tx)
-                ++offsets[size_t(ty) * size_t(tiles_x) + size_t(tx) + 1];
+                f(size_t(ty) * size_t(tiles_x) + size_t(tx));
+    };
+    offsets.assign(tiles + 1, 0);
+    for (size_t n = 0; n < s.size(); ++n) for_each_tile(n, [&](size_t tile) { ++offsets[tile + 1]; });
     for (size_t t = 0; t < tiles; ++t) offsets[t + 1] += offsets[t];
     list.resize(offsets[tiles]);
     std::vector<uint32_t> fill(offsets.begin(), offsets.end() - 1);
     // Streaks in id order: every tile's list is in id order.
-    for (size_t n = 0; n < s.size(); ++n)
-        for (int ty = s.min_y[n] / kTileSize; ty <= s.max_y[n] / kTileSize; ++ty)
-            for (int tx = s.min_x[n] / kTileSize; tx <= s.max_x[n] / kTileSize; ++tx)
-                list[fill[size_t(ty) * size_t(tiles_x) + size_t(tx)]++] = uint32_t(n);
+    for (size_t n = 0; n < s.size(); ++n) for_each_tile(n, [&](size_t tile) { list[fill[tile]++] = uint32_t(n); });
 }
 
 void rain_block_max_depth(const TileRegion& tile, const float* depth, float* block_max) {
