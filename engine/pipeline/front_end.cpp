@@ -29,12 +29,11 @@ bool vertex_finite(const glm::vec4& c, const glm::vec3& n, const glm::vec2& uv, 
             std::isfinite(uv.y) && std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z));
 }
 
-// Enters a set-up triangle in the bins of the tiles its bounds touch.
-inline void bin_triangle(pipeline_detail::Chunk& chunk, BinnedTriangle& bt, uint32_t instance, uint32_t mesh_triangle,
-                         int tiles_x) {
+// Enters a set-up triangle, record `index` of the chunk, in the bins of the tiles its bounds touch.
+inline void bin_triangle(pipeline_detail::Chunk& chunk, BinnedTriangle& bt, uint32_t index, uint32_t instance,
+                         uint32_t mesh_triangle, int tiles_x) {
     bt.instance = instance;
     bt.mesh_triangle = mesh_triangle;
-    const uint32_t index = uint32_t(&bt - chunk.triangles.data());
     ++chunk.counters.triangles_setup;
     // The bounds are inside the viewport (setup culls what has no pixel centre there), so
     // non-negative: unsigned division by the tile size is a shift.
@@ -164,8 +163,9 @@ void Renderer::Impl::classify_triangles(Chunk& chunk, uint32_t g, uint32_t& inst
 }
 
 // Source triangles in chunks of kSetupBatch: the tests per triangle, the setup of the unclipped
-// ones across triangles (setup_kernels.h), then, in submission order, each kept triangle's
-// record and bins, and the clipped ones' fans.
+// ones across triangles (setup_kernels.h), then, in submission order, each kept triangle's bins
+// and the clipped ones' fans. A group's kept records are staged and streamed into the chunk at
+// its end (stream_records_simd), in the slots reserved for them before the clipped ones' fans.
 void Renderer::Impl::triangle_stage(Chunk& chunk) {
     chunk.triangles.clear();
     chunk.bins.clear();
@@ -177,13 +177,20 @@ void Renderer::Impl::triangle_stage(Chunk& chunk) {
                         1;
     auto group = std::make_unique<TriangleGroup>();
     SetupTriangle setups[kSetupBatch];
+    alignas(kRecordAlign) BinnedTriangle staged[kSetupBatch];
     uint8_t kept[kSetupBatch];
+    const bool simd = settings.kernels == KernelPath::Simd;
     const uint32_t end = chunk.first_triangle + chunk.triangle_count;
     for (uint32_t g = chunk.first_triangle; g < end; g += group->count) {
         group->count = std::min(kSetupBatch, end - g);
         classify_triangles(chunk, g, instance, *group);
-        (settings.kernels == KernelPath::Simd ? setup_projected_batch_simd : setup_projected_batch_reference)(
-            group->batch, settings.width, settings.height, setups, kept);
+        (simd ? setup_projected_batch_simd : setup_projected_batch_reference)(group->batch, settings.width,
+                                                                              settings.height, setups, kept);
+        uint32_t kept_count = 0;
+        for (uint32_t k = 0; k < group->batch.count; ++k) kept_count += kept[k];
+        const uint32_t first_kept = uint32_t(chunk.triangles.size());
+        chunk.triangles.resize(first_kept + kept_count);
+        uint32_t staged_count = 0;
         for (uint32_t n = 0; n < group->count; ++n) {
             const uint32_t inst = group->instance[n], t = group->mesh_triangle[n];
             if (group->kind[n] == TriangleGroup::Clipped) {
@@ -198,11 +205,14 @@ void Renderer::Impl::triangle_stage(Chunk& chunk) {
                     ++cnt.triangles_culled;
                     continue;
                 }
-                BinnedTriangle& bt = chunk.triangles.emplace_back();
+                BinnedTriangle& bt = staged[staged_count];
                 bt.setup = setups[slot];
-                bin_triangle(chunk, bt, inst, t, tiles_x);
+                bin_triangle(chunk, bt, first_kept + staged_count, inst, t, tiles_x);
+                ++staged_count;
             }
         }
+        (simd ? stream_records_simd : stream_records_reference)(chunk.triangles.data() + first_kept, staged,
+                                                                staged_count * sizeof(BinnedTriangle));
     }
     cnt.bin_entries = chunk.bins.size();
 }
@@ -223,7 +233,7 @@ void Renderer::Impl::clip_and_bin(Chunk& chunk, const std::array<glm::vec4, 3>& 
     for (int i = 1; i + 1 < count; ++i) {
         BinnedTriangle& bt = chunk.triangles.emplace_back();
         if (setup_triangle(poly[0], poly[i], poly[i + 1], settings.width, settings.height, cull, source, bt.setup)) {
-            bin_triangle(chunk, bt, instance, mesh_triangle, tiles_x);
+            bin_triangle(chunk, bt, uint32_t(chunk.triangles.size() - 1), instance, mesh_triangle, tiles_x);
             any = true;
         } else {
             chunk.triangles.pop_back();

@@ -47,7 +47,8 @@ struct InstanceVertices {
     bool derivatives = false, needs_uv = false, needs_position = false;
 };
 
-struct BinnedTriangle {
+// Aligned to whole cache lines for the streaming stores of the front end (stream_records_simd).
+struct alignas(kRecordAlign) BinnedTriangle {
     // Left uninitialized: setup fills every field, and value-initializing (zeroing 192 bytes
     // with `rep stos` per emplace_back) was most of the triangle stage's own time.
     BinnedTriangle() {}
@@ -58,6 +59,7 @@ struct BinnedTriangle {
 // Bins hold pointers to the setup, which the raster kernel takes; the gather gets the whole
 // record back from them (the first member of a standard-layout struct shares its address).
 static_assert(std::is_standard_layout_v<BinnedTriangle> && offsetof(BinnedTriangle, setup) == 0);
+static_assert(sizeof(BinnedTriangle) % kRecordAlign == 0);
 inline const BinnedTriangle& binned(const SetupTriangle* setup) {
     return *reinterpret_cast<const BinnedTriangle*>(setup);
 }

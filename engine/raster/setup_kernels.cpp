@@ -8,6 +8,7 @@
 #undef HWY_TARGET_INCLUDE
 #define HWY_TARGET_INCLUDE "engine/raster/setup_kernels.cpp"
 #include <hwy/foreach_target.h>  // IWYU pragma: keep
+#include <hwy/cache_control.h>
 #include <hwy/highway.h>
 
 HWY_BEFORE_NAMESPACE();
@@ -143,6 +144,20 @@ void SetupProjectedBatch(const SetupBatch& batch, int width, int height, SetupTr
     }
 }
 
+// Whole vectors by Stream (movntdq and wider on x86, stnt1 on SVE, a plain store on NEON), the
+// tail of a vector by memcpy; then the fence that orders the streamed stores before the task's
+// completion is published.
+void StreamRecords(void* dst, const void* src, size_t bytes) {
+    const hn::ScalableTag<uint8_t> d;
+    const size_t N = hn::Lanes(d);
+    auto* to = static_cast<uint8_t*>(dst);
+    const auto* from = static_cast<const uint8_t*>(src);
+    size_t i = 0;
+    for (; i + N <= bytes; i += N) hn::Stream(hn::LoadU(d, from + i), d, to + i);
+    std::memcpy(to + i, from + i, bytes - i);
+    hwy::FlushStream();
+}
+
 }  // namespace HWY_NAMESPACE
 }  // namespace wc
 HWY_AFTER_NAMESPACE();
@@ -150,6 +165,13 @@ HWY_AFTER_NAMESPACE();
 #if HWY_ONCE
 namespace wc {
 HWY_EXPORT(SetupProjectedBatch);
+HWY_EXPORT(StreamRecords);
+
+void stream_records_reference(void* dst, const void* src, size_t bytes) { std::memcpy(dst, src, bytes); }
+
+void stream_records_simd(void* dst, const void* src, size_t bytes) {
+    HWY_DYNAMIC_DISPATCH(StreamRecords)(dst, src, bytes);
+}
 
 void setup_projected_batch_simd(const SetupBatch& batch, int width, int height, SetupTriangle* out, uint8_t* kept) {
     HWY_DYNAMIC_DISPATCH(SetupProjectedBatch)(batch, width, height, out, kept);

@@ -7,6 +7,7 @@
 
 #include "engine/raster/raster.h"
 
+#include <cstddef>
 #include <cstdint>
 
 namespace wc {
@@ -25,5 +26,16 @@ struct SetupBatch {
 };
 void setup_projected_batch_reference(const SetupBatch& batch, int width, int height, SetupTriangle* out, uint8_t* kept);
 void setup_projected_batch_simd(const SetupBatch& batch, int width, int height, SetupTriangle* out, uint8_t* kept);
+
+// Copies `bytes` bytes of set-up records from a staging buffer to the frame's record array, both
+// aligned to kRecordAlign, the bytes visible to other threads once the call returns and they are
+// published (a task's end). The SIMD twin writes with non-temporal stores: the frame's records
+// (14 MB on the bench) are read again only in the tile stage, so bringing each destination line
+// into the cache first (a read for ownership, which another core may hold) is wasted; at 2 threads
+// that was most of the front end's time (perf/README "Micro-triangles, step 8"). The reference is
+// memcpy.
+inline constexpr size_t kRecordAlign = 64;
+void stream_records_reference(void* dst, const void* src, size_t bytes);
+void stream_records_simd(void* dst, const void* src, size_t bytes);
 
 }  // namespace wc

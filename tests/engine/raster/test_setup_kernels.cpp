@@ -86,3 +86,24 @@ TEST_CASE("batch setup keeps and sets up triangles as the per-triangle setup, on
         REQUIRE(culled_total > 100);
     }
 }
+
+TEST_CASE("streamed records equal memcpy's bytes on every target", "[raster][simd]") {
+    constexpr size_t kMax = 4 * 192 + 100;
+    alignas(wc::kRecordAlign) unsigned char src[kMax], expected[kMax + 64], got[kMax + 64];
+    std::mt19937 rng(5);
+    for (unsigned char& c : src) c = static_cast<unsigned char>(rng());
+    // Whole records, one record, the tail of a vector (odd sizes), nothing; the byte past the
+    // copy stays untouched.
+    for (size_t bytes : {size_t(0), size_t(1), size_t(63), size_t(64), size_t(100), size_t(192), size_t(577), kMax}) {
+        INFO("bytes " << bytes);
+        std::memset(expected, 0xa5, sizeof expected);
+        wc::stream_records_reference(expected, src, bytes);
+        REQUIRE(std::memcmp(expected, src, bytes) == 0);
+        REQUIRE(expected[bytes] == 0xa5);
+        wc::test::for_each_target([&](const char*) {
+            std::memset(got, 0xa5, sizeof got);
+            wc::stream_records_simd(got, src, bytes);
+            REQUIRE(std::memcmp(got, expected, bytes + 1) == 0);
+        });
+    }
+}
