@@ -13,7 +13,7 @@ import argparse, os, re, statistics, subprocess, sys
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 SHARED = os.environ.get("WETCLOTH_SHARED_DIR", os.path.join(ROOT, "..", "shared"))
-KEYS = ["median_ms", "min_ms", "vertex", "setup_bin", "raster", "gather", "shade", "write"]
+KEYS = ["median_ms", "min_ms", "vertex", "setup_bin", "merge", "raster", "gather", "shade", "write"]
 
 
 def main():

@@ -40,11 +40,17 @@ inline void bin_triangle(pipeline_detail::Chunk& chunk, BinnedTriangle& bt, uint
     const int tx0 = int(uint32_t(bt.setup.min_x) / kTileSize), tx1 = int(uint32_t(bt.setup.max_x) / kTileSize);
     const int ty0 = int(uint32_t(bt.setup.min_y) / kTileSize), ty1 = int(uint32_t(bt.setup.max_y) / kTileSize);
     if (tx0 == tx1 && ty0 == ty1) {  // all but a few percent of micro-triangles
-        chunk.bins.emplace_back(uint32_t(ty0 * tiles_x + tx0), index);
+        const uint32_t tile = uint32_t(ty0 * tiles_x + tx0);
+        chunk.bins.emplace_back(tile, index);
+        ++chunk.tile_start[tile];
         return;
     }
     for (int ty = ty0; ty <= ty1; ++ty)
-        for (int tx = tx0; tx <= tx1; ++tx) chunk.bins.emplace_back(uint32_t(ty * tiles_x + tx), index);
+        for (int tx = tx0; tx <= tx1; ++tx) {
+            const uint32_t tile = uint32_t(ty * tiles_x + tx);
+            chunk.bins.emplace_back(tile, index);
+            ++chunk.tile_start[tile];
+        }
 }
 
 }  // namespace
@@ -169,6 +175,7 @@ void Renderer::Impl::classify_triangles(Chunk& chunk, uint32_t g, uint32_t& inst
 void Renderer::Impl::triangle_stage(Chunk& chunk) {
     chunk.triangles.clear();
     chunk.bins.clear();
+    chunk.tile_start.assign(size_t(tiles_x) * size_t(tiles_y), 0);
     chunk.counters = FrameCounters{};
     FrameCounters& cnt = chunk.counters;
     uint32_t instance = uint32_t(std::upper_bound(instance_first_triangle.begin(), instance_first_triangle.end(),
@@ -242,16 +249,27 @@ void Renderer::Impl::clip_and_bin(Chunk& chunk, const std::array<glm::vec4, 3>& 
     if (!any) ++cnt.triangles_culled;
 }
 
+// Submission order per tile: chunk order, then each chunk's bin order. The serial part is the
+// prefix over (tile, chunk) of the chunks' counts, which turns them into each chunk's first slot
+// in each tile's list; the chunks then fill their slots in parallel.
 void Renderer::Impl::merge_bins() {
-    size_t tile_count = size_t(tiles_x) * tiles_y;
-    tile_offsets.assign(tile_count + 1, 0);
-    for (const Chunk& c : chunks)
-        for (const auto& [tile, index] : c.bins) ++tile_offsets[tile + 1];
-    for (size_t t = 0; t < tile_count; ++t) tile_offsets[t + 1] += tile_offsets[t];
-    tile_triangles.resize(tile_offsets.back());
-    tile_fill.assign(tile_offsets.begin(), tile_offsets.end() - 1);
-    for (const Chunk& c : chunks)  // chunk order, then triangle order: submission order per tile
-        for (const auto& [tile, index] : c.bins) tile_triangles[tile_fill[tile]++] = &c.triangles[index].setup;
+    const size_t tile_count = size_t(tiles_x) * tiles_y;
+    tile_offsets.resize(tile_count + 1);
+    uint32_t total = 0;
+    for (size_t t = 0; t < tile_count; ++t) {
+        tile_offsets[t] = total;
+        for (Chunk& c : chunks) {
+            const uint32_t entries = c.tile_start[t];
+            c.tile_start[t] = total;
+            total += entries;
+        }
+    }
+    tile_offsets[tile_count] = total;
+    tile_triangles.resize(total);
+    parallel_for(size_t(0), chunks.size(), [&](size_t k) {
+        Chunk& c = chunks[k];
+        for (const auto& [tile, index] : c.bins) tile_triangles[c.tile_start[tile]++] = &c.triangles[index].setup;
+    });
 }
 
 }  // namespace wc

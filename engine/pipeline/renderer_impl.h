@@ -68,6 +68,9 @@ struct Chunk {
     uint32_t first_triangle = 0, triangle_count = 0;
     std::vector<BinnedTriangle> triangles;
     std::vector<std::pair<uint32_t, uint32_t>> bins;  // (tile, index in triangles), triangle order
+    // Per tile: the chunk's bin entries there (triangle stage), then its first slot in the tile's
+    // list (merge_bins).
+    std::vector<uint32_t> tile_start;
     FrameCounters counters;
 };
 
@@ -197,7 +200,7 @@ struct Renderer::Impl {
     std::vector<uint32_t> instance_first_triangle;  // prefix sum of triangle counts
     uint32_t triangle_count = 0;
     std::vector<Chunk> chunks;
-    std::vector<uint32_t> tile_offsets, tile_fill;
+    std::vector<uint32_t> tile_offsets;
     std::vector<const SetupTriangle*> tile_triangles;  // per tile, submission order
     PerThread<TileScratch> scratch;
     std::unique_ptr<ThreadArena> arena;
