@@ -187,6 +187,10 @@ void Renderer::Impl::triangle_stage(Chunk& chunk) {
     alignas(kRecordAlign) BinnedTriangle staged[kSetupBatch];
     uint8_t kept[kSetupBatch];
     const bool simd = settings.kernels == KernelPath::Simd;
+    // Streamed only where other threads read the records (see stream_records_simd): on one
+    // thread the lines come back from the core's own caches, and streaming them to memory was
+    // slower (perf/README "Micro-triangles, step 8").
+    const auto copy_records = simd && arena->threads() > 1 ? stream_records_simd : stream_records_reference;
     const uint32_t end = chunk.first_triangle + chunk.triangle_count;
     for (uint32_t g = chunk.first_triangle; g < end; g += group->count) {
         group->count = std::min(kSetupBatch, end - g);
@@ -218,8 +222,7 @@ void Renderer::Impl::triangle_stage(Chunk& chunk) {
                 ++staged_count;
             }
         }
-        (simd ? stream_records_simd : stream_records_reference)(chunk.triangles.data() + first_kept, staged,
-                                                                staged_count * sizeof(BinnedTriangle));
+        copy_records(chunk.triangles.data() + first_kept, staged, staged_count * sizeof(BinnedTriangle));
     }
     cnt.bin_entries = chunk.bins.size();
 }
