@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <cstdlib>
 #include <cstring>
 #include <limits>
 #include <vector>
@@ -29,18 +30,21 @@ namespace {
 
 inline int srgb8_of(float linear) { return int(std::lrint(srgb_encode(linear) * 255.0f)); }
 
-// The 8-bit sRGB value as a function of the float's bits in (0, 1): buckets of 2^15
-// consecutive bit patterns (1/256 of a binade) each hold the value at their start and the one
+// The 8-bit sRGB value as a function of the float's bits in [2^-13, 1): buckets of 2^16
+// consecutive bit patterns (1/128 of a binade) each hold the value at their start and the one
 // step inside them, if any. A bucket is narrower than any 8-bit step of the curve (the
-// narrowest, near linear 0.0031, is about 25 buckets wide), so one step per bucket suffices;
-// the steps themselves are found by bisection over bit patterns of the monotonic curve.
+// narrowest, near linear 0.5, is about 1.5 buckets wide; the constructor checks it), so one step
+// per bucket suffices; the steps themselves are found by bisection over bit patterns of the
+// monotonic curve. The curve's first step (linear 1.5e-4) lies above bucket 0, so everything
+// below 2^-13 shares bucket 0's value 0.
 struct Srgb8Table {
     static constexpr int kShift = kSrgb8BucketShift;
+    static constexpr uint32_t kBase = uint32_t(kSrgb8BucketBase);
     static constexpr uint32_t kOne = 0x3f800000u;  // bits of 1.0f
-    static constexpr uint32_t kBuckets = kOne >> kShift;
+    static constexpr uint32_t kBuckets = (kOne - kBase) >> kShift;
     std::vector<uint8_t> value;
     std::vector<float> step;    // the bucket's step (value + 1 from there on), or +inf
-    std::vector<int32_t> word;  // srgb8_bucket_words: value << 16 | the step's low bits
+    std::vector<int32_t> word;  // srgb8_bucket_words: value << 17 | the step's low bits
     Srgb8Table() : value(kBuckets), step(kBuckets, std::numeric_limits<float>::infinity()) {
         uint32_t steps[255];  // steps[k]: first bit pattern whose value exceeds k
         for (int k = 0; k < 255; ++k) {
@@ -54,9 +58,13 @@ struct Srgb8Table {
             }
             steps[k] = lo;
         }
+        // What makes one word per bucket exact: no step below bucket 1, no two in one bucket.
+        if (steps[0] < kBase + (1u << kShift)) std::abort();
+        for (int k = 1; k < 255; ++k)
+            if ((steps[k] - kBase) >> kShift == (steps[k - 1] - kBase) >> kShift) std::abort();
         int k = 0;
         for (uint32_t b = 0; b < kBuckets; ++b) {
-            const uint32_t start = b << kShift, end = start + (1u << kShift);
+            const uint32_t start = kBase + (b << kShift), end = start + (1u << kShift);
             while (k < 255 && steps[k] <= start) ++k;
             value[b] = uint8_t(k);
             if (k < 255 && steps[k] < end) step[b] = from_bits(steps[k]);
@@ -69,7 +77,7 @@ struct Srgb8Table {
                 std::memcpy(&bits, &step[b], sizeof bits);
                 low = bits & ((1u << kShift) - 1);
             }
-            word[b] = int32_t((uint32_t(value[b]) << 16) | low);
+            word[b] = int32_t((uint32_t(value[b]) << 17) | low);
         }
     }
     static float from_bits(uint32_t bits) {
@@ -101,7 +109,7 @@ void srgb8_encode_batch(const float* in, float scale, unsigned char* out, size_t
         } else {
             uint32_t bits;
             std::memcpy(&bits, &x, sizeof bits);
-            const uint32_t b = bits >> Srgb8Table::kShift;
+            const uint32_t b = bits < Srgb8Table::kBase ? 0 : (bits - Srgb8Table::kBase) >> Srgb8Table::kShift;
             out[i] = (unsigned char)(value[b] + (x >= step[b]));
         }
     }

@@ -462,36 +462,23 @@ void ResolveTile(const TileRegion& tile, const uint32_t* ids, const float* r, co
     }
 }
 
-// words[index] per lane, by one scalar load per lane through the stack on x86 and NEON: on this
-// host's Zen 4 the three 16-lane vpgatherdd of a resolved vector cost more than their 48 loads
-// (bench frame, 1 thread: the tiles' write time 2.39 -> 2.16 ms; perf/README "Micro-triangles,
-// step 6"), and Highway's SSE4 and NEON gathers are these loads already. (Not so for the probe's
-// environment BRDF table, whose eight gathers a vector beat per-lane loads: 8.1 -> 8.3 ms.) SVE
-// keeps its gather instruction (run-time vector length; not measured).
-template <class DI>
-HWY_INLINE hn::Vec<DI> LookupWords(DI di, const int32_t* words, hn::Vec<DI> index) {
-#if HWY_TARGET == HWY_SVE || HWY_TARGET == HWY_SVE2 || HWY_TARGET == HWY_SVE_256 || HWY_TARGET == HWY_SVE2_128
-    return hn::GatherIndex(di, words, index);
-#else
-    HWY_ALIGN int32_t lanes[hn::MaxLanes(DI())];
-    hn::Store(index, di, lanes);
-    for (size_t j = 0; j < hn::Lanes(di); ++j) lanes[j] = words[lanes[j]];
-    return hn::Load(di, lanes);
-#endif
-}
-
-// 8-bit sRGB of x, the lanes of srgb8_encode_batch: one lookup per lane of the bucket words
-// (material/colour.h), whose step is compared on the low bits of x's pattern.
+// 8-bit sRGB of x, the lanes of srgb8_encode_batch: one gather of the bucket words
+// (material/colour.h), whose step is compared on the low bits of x's pattern. With the table in
+// L1 (6.5 KiB) the gather beats per-lane scalar loads on this host's Zen 4 (bench, 1 thread: the
+// tiles' write time 2.14 -> 1.99 ms); with the old 128 KiB table it did not (perf/README
+// "Micro-triangles", steps 6 and 8). Highway's SSE4 and NEON gathers are per-lane loads.
 template <class DF>
 HWY_INLINE hn::Vec<hn::RebindToSigned<DF>> EncodeSrgb8(DF df, hn::Vec<DF> x, const int32_t* words) {
     const hn::RebindToSigned<DF> di;
     const auto bits = hn::BitCast(di, x);
     const auto inside = hn::RebindMask(di, hn::And(hn::Gt(x, hn::Zero(df)), hn::Lt(x, hn::Set(df, 1.0f))));
-    const auto word = LookupWords(di, words, hn::IfThenElseZero(inside, hn::ShiftRight<kSrgb8BucketShift>(bits)));
+    const auto bucket =
+        hn::ShiftRight<kSrgb8BucketShift>(hn::Max(hn::Sub(bits, hn::Set(di, kSrgb8BucketBase)), hn::Zero(di)));
+    const auto word = hn::GatherIndex(di, words, hn::IfThenElseZero(inside, bucket));
     const auto low_mask = hn::Set(di, (int32_t(1) << kSrgb8BucketShift) - 1);
     // low >= step's low bits, as Gt against one less (Highway 1.0 has no integer Ge).
-    const auto stepped = hn::Gt(hn::And(bits, low_mask), hn::Sub(hn::And(word, hn::Set(di, 0xffff)), hn::Set(di, 1)));
-    const auto value = hn::Add(hn::ShiftRight<16>(word), hn::IfThenElseZero(stepped, hn::Set(di, 1)));
+    const auto stepped = hn::Gt(hn::And(bits, low_mask), hn::Sub(hn::And(word, hn::Set(di, 0x1ffff)), hn::Set(di, 1)));
+    const auto value = hn::Add(hn::ShiftRight<17>(word), hn::IfThenElseZero(stepped, hn::Set(di, 1)));
     const auto saturated = hn::IfThenElseZero(hn::RebindMask(di, hn::Ge(x, hn::Set(df, 1.0f))), hn::Set(di, 255));
     return hn::IfThenElse(inside, value, saturated);
 }

@@ -12,6 +12,7 @@
 
 #include <catch2/catch.hpp>
 
+#include <cmath>
 #include <cstring>
 #include <limits>
 #include <memory>
@@ -320,15 +321,33 @@ TEST_CASE("the 8-bit tile resolve gives srgb8_encode_batch's bytes on every targ
                               std::numeric_limits<float>::infinity(),
                               -std::numeric_limits<float>::infinity(),
                               std::numeric_limits<float>::quiet_NaN()};
+    // The curve's 255 steps (first bit pattern of each 8-bit value), by bisection on the definition.
+    std::vector<uint32_t> steps;
+    for (int k = 1; k < 256; ++k) {
+        uint32_t lo = 0, hi = 0x3f800000u;
+        while (lo < hi) {
+            const uint32_t mid = lo + (hi - lo) / 2;
+            float x;
+            std::memcpy(&x, &mid, sizeof x);
+            if (std::lrint(wc::srgb_encode(x) * 255.0f) >= k)
+                hi = mid;
+            else
+                lo = mid + 1;
+        }
+        steps.push_back(lo);
+    }
     for (size_t i = 0; i < rgb.size(); ++i) {
-        const uint32_t pick = rng() % 4;
+        const uint32_t pick = rng() % 5;
         if (pick == 0) {
             rgb[i] = unit(rng);
         } else if (pick == 1) {
             const uint32_t bits = below_one(rng);
             std::memcpy(&rgb[i], &bits, sizeof bits);
         } else if (pick == 2) {  // next to a bucket's start: where the table's words change
-            const uint32_t bits = (below_one(rng) & ~uint32_t(0x7fff)) + (rng() % 3) - 1;
+            const uint32_t bits = (below_one(rng) & ~uint32_t((1u << wc::kSrgb8BucketShift) - 1)) + (rng() % 3) - 1;
+            std::memcpy(&rgb[i], &bits, sizeof bits);
+        } else if (pick == 3) {  // a step of the curve or its neighbour below or above
+            const uint32_t bits = steps[rng() % steps.size()] + (rng() % 3) - 1;
             std::memcpy(&rgb[i], &bits, sizeof bits);
         } else {
             rgb[i] = specials[rng() % (sizeof specials / sizeof specials[0])];
