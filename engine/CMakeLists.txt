@@ -11,8 +11,8 @@ set(WETCLOTH_ENGINE_SOURCES
   # gltf: the glTF 2.0 loader, one file per section in the order they run (gltf_loader.cpp)
   gltf/gltf_loader.cpp gltf/prescan.cpp gltf/tinygltf_io.cpp gltf/nodes.cpp gltf/accessors.cpp gltf/materials.cpp gltf/meshes.cpp gltf/traversal.cpp
   gltf/skins.cpp gltf/animations.cpp
-  # raster: clip, setup, tile raster, gather, resolve (each kernel beside its reference)
-  raster/clip.cpp raster/raster.cpp raster/setup_kernels.cpp raster/setup_kernels_reference.cpp raster/tile_kernels.cpp
+  # raster: vertices, clip, setup, tile raster, gather, resolve (each kernel beside its reference)
+  raster/vertex_kernels.cpp raster/vertex_kernels_reference.cpp raster/clip.cpp raster/raster.cpp raster/setup_kernels.cpp raster/setup_kernels_reference.cpp raster/tile_kernels.cpp
   raster/tile_kernels_reference.cpp
   # pipeline: the renderer, one file per stage (vertex -> triangle setup and binning -> tile stage -> shading)
   pipeline/settings.cpp pipeline/renderer.cpp pipeline/front_end.cpp pipeline/tile_stage.cpp

@@ -41,7 +41,8 @@ set(WETCLOTH_ENGINE_TESTS
   engine/scene/test_texture.cpp
   engine/scene/test_pose.cpp
   engine/gltf/test_gltf_loader.cpp
-  engine/raster/test_raster.cpp engine/raster/test_setup_kernels.cpp engine/raster/test_tile_kernels.cpp
+  engine/raster/test_raster.cpp engine/raster/test_vertex_kernels.cpp engine/raster/test_setup_kernels.cpp
+  engine/raster/test_tile_kernels.cpp
   engine/pipeline/test_render.cpp engine/pipeline/test_quality_render.cpp engine/pipeline/test_rain.cpp
   engine/image/test_image_compare.cpp engine/image/test_image_io.cpp
   engine/probe/test_probe.cpp

@@ -5,6 +5,7 @@
 
 #include "engine/raster/clip.h"
 #include "engine/raster/setup_kernels.h"
+#include "engine/raster/vertex_kernels.h"
 
 #include <glm/mat3x3.hpp>
 
@@ -17,17 +18,6 @@ namespace wc {
 using pipeline_detail::BinnedTriangle;
 
 namespace {
-
-// A NaN or Inf anywhere the shading reads of a vertex (clip position, normal, uv, object
-// position). One sum answers for the common all-finite case; the element test only when it
-// is not finite (an overflow of finite terms must not drop the vertex).
-bool vertex_finite(const glm::vec4& c, const glm::vec3& n, const glm::vec2& uv, const glm::vec3& p) {
-    const float sum = (c.x + c.y + c.z + c.w) + (n.x + n.y + n.z) + (uv.x + uv.y) + (p.x + p.y + p.z);
-    return std::isfinite(sum) ||
-           (std::isfinite(c.x) && std::isfinite(c.y) && std::isfinite(c.z) && std::isfinite(c.w) &&
-            std::isfinite(n.x) && std::isfinite(n.y) && std::isfinite(n.z) && std::isfinite(uv.x) &&
-            std::isfinite(uv.y) && std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z));
-}
 
 // Enters a set-up triangle, record `index` of the chunk, in the bins of the tiles its bounds touch.
 inline void bin_triangle(pipeline_detail::Chunk& chunk, BinnedTriangle& bt, uint32_t index, uint32_t instance,
@@ -78,38 +68,30 @@ void Renderer::Impl::vertex_stage() {
 }
 
 // Object -> world -> clip for vertices [begin, end) of one instance: the gather record, the
-// outcode (clip.h) and, where no clipping is needed, the projected screen vertex.
+// outcode (clip.h) and, where no clipping is needed, the projected screen vertex, across vertices
+// (vertex_kernels.h); then the static term where the material takes it per vertex.
 void Renderer::Impl::transform_vertices(size_t instance, size_t begin, size_t end) {
     const Instance& inst = scene.instances[instance];
     const Mesh& mesh = scene.meshes[inst.mesh];
     const Material& material = scene.materials[mesh.material];
     InstanceVertices& out = vertices[instance];
     const bool posed = !mesh.posed_positions.empty();
-    const glm::mat4 world = posed ? glm::mat4(1.0f) : inst.world;
-    const glm::mat3 world_normal_matrix = glm::mat3(normal_matrix(world));
-    const std::vector<glm::vec3>& pos = posed ? mesh.posed_positions : mesh.positions;
-    const std::vector<glm::vec3>& nrm = posed ? mesh.posed_normals : mesh.normals;
-    for (size_t k = begin; k < end; ++k) {
-        const glm::vec4 wp = world * glm::vec4(pos[k], 1.0f);
-        const glm::vec4 c = view_proj * wp;
-        out.clip[k] = c;
-        GatherVertex& gv = out.gather[k];
-        const glm::vec3 wn = world_normal_matrix * nrm[k];
-        const glm::vec3& p = mesh.positions[k];
-        gv.u = mesh.uvs[k].x, gv.v = mesh.uvs[k].y;
-        for (int e = 0; e < 3; ++e) gv.p[e] = p[e], gv.n[e] = wn[e], gv.wp[e] = wp[e];
-        // Object-space p, as the per-pixel term reads it (spec "Inputs").
-        gv.st = out.has_static ? static_term(material.wet_params, p) : 0.0f;
-        // A non-finite vertex drops its triangles; they are counted, and the rest of the frame renders.
-        if (!vertex_finite(c, wn, mesh.uvs[k], p)) {
-            out.outcode[k] = kOutNonFinite;
-            continue;
-        }
-        uint16_t code = clip_outcode(c, guard_x, guard_y);
-        if (!(code & kClipBits) && !project_vertex(c, settings.width, settings.height, out.screen[k]))
-            code |= kOutGuard;
-        out.outcode[k] = code;
-    }
+    VertexTransform t;
+    t.world = posed ? glm::mat4(1.0f) : inst.world;
+    t.view_proj = view_proj;
+    t.normal = glm::mat3(normal_matrix(t.world));
+    t.guard_x = guard_x, t.guard_y = guard_y;
+    t.width = settings.width, t.height = settings.height;
+    VertexStreams s;
+    s.positions = (posed ? mesh.posed_positions : mesh.positions).data();
+    s.normals = (posed ? mesh.posed_normals : mesh.normals).data();
+    s.uvs = mesh.uvs.data();
+    s.object_positions = mesh.positions.data();  // object-space p, as the per-pixel term reads it (spec "Inputs")
+    s.clip = out.clip.data(), s.gather = out.gather.data(), s.screen = out.screen.data();
+    s.outcode = out.outcode.data();
+    (settings.kernels == KernelPath::Simd ? transform_vertices_simd : transform_vertices_reference)(t, s, begin, end);
+    if (out.has_static)
+        for (size_t k = begin; k < end; ++k) out.gather[k].st = static_term(material.wet_params, mesh.positions[k]);
 }
 
 // What a group of source triangles (at most kSetupBatch) becomes: dropped (counted), one lane of
