@@ -29,6 +29,7 @@ struct Chain {
     int last[kMaxChainLevels] = {};
     int32_t floats[kMaxChainLevels] = {};  // a face's floats, size * size * 3
     const float* face[kMaxChainLevels][kCubeFaces] = {};
+    bool all_usable = false;  // no face pointer above is null
 };
 }  // namespace probe_simd_detail
 }  // namespace wc
@@ -109,16 +110,20 @@ HWY_INLINE void Bilinear(DF df, const Chain& chain, VI level, VI face, VF s, VF 
     // The lanes' level sizes: one permute of the chain's table when it fits a vector (every
     // x86 chain of up to 16 levels on AVX-512), else per-lane loads.
     VF fsize;
-    VI last;
+    VI last, floats;
     if (size_t(chain.levels) <= N && N <= size_t(probe_simd_detail::kMaxChainLevels)) {
+        const auto lanes = hn::IndicesFromVec(di, level);
         fsize = hn::TableLookupLanes(hn::LoadU(df, chain.size), hn::IndicesFromVec(df, level));
-        last = hn::TableLookupLanes(hn::LoadU(di, chain.last), hn::IndicesFromVec(di, level));
+        last = hn::TableLookupLanes(hn::LoadU(di, chain.last), lanes);
+        floats = hn::TableLookupLanes(hn::LoadU(di, chain.floats), lanes);
     } else {
         HWY_ALIGN float sizes[kMaxLanes];
-        HWY_ALIGN int32_t lasts[kMaxLanes];
-        for (size_t j = 0; j < N; ++j) sizes[j] = chain.size[lev[j]], lasts[j] = chain.last[lev[j]];
+        HWY_ALIGN int32_t lasts[kMaxLanes], ends[kMaxLanes];
+        for (size_t j = 0; j < N; ++j)
+            sizes[j] = chain.size[lev[j]], lasts[j] = chain.last[lev[j]], ends[j] = chain.floats[lev[j]];
         fsize = hn::Load(df, sizes);
         last = hn::Load(di, lasts);
+        floats = hn::Load(di, ends);
     }
     const VF half = hn::Set(df, 0.5f), one = hn::Set(df, 1.0f);
     const VF u = hn::Sub(hn::Mul(s, fsize), half), v = hn::Sub(hn::Mul(t, fsize), half);
@@ -131,10 +136,11 @@ HWY_INLINE void Bilinear(DF df, const Chain& chain, VI level, VI face, VF s, VF 
     const VI isize = hn::ConvertTo(di, fsize);
     const VI row0 = hn::Mul(y0, isize), row1 = hn::Mul(y1, isize);
     HWY_ALIGN int32_t idx[4][kMaxLanes], faces[kMaxLanes];
+    const VI idx11 = hn::Mul(hn::Add(row1, x1), three);  // the largest of the four (y1 >= y0, x1 >= x0)
     hn::Store(hn::Mul(hn::Add(row0, x0), three), di, idx[0]);
     hn::Store(hn::Mul(hn::Add(row0, x1), three), di, idx[1]);
     hn::Store(hn::Mul(hn::Add(row1, x0), three), di, idx[2]);
-    hn::Store(hn::Mul(hn::Add(row1, x1), three), di, idx[3]);
+    hn::Store(idx11, di, idx[3]);
     hn::Store(face, di, faces);
     // Each texel's three floats by one 16-byte copy into a lane-interleaved row per corner
     // (its fourth float, the next texel's red, is not used), then split into channels by
@@ -142,16 +148,25 @@ HWY_INLINE void Bilinear(DF df, const Chain& chain, VI level, VI face, VF s, VF 
     // values. A texel whose 16 bytes would pass its face's end (the last one, a 1x1 level) is
     // copied by floats; a missing face gives zeros.
     HWY_ALIGN float quad[4][4 * kMaxLanes];
-    for (size_t j = 0; j < N; ++j) {
-        const float* f = chain.face[lev[j]][faces[j]];
-        const int32_t end = chain.floats[lev[j]];
-        for (int c = 0; c < 4; ++c) {
-            float* q = &quad[c][4 * j];
-            const int32_t at = idx[c][j];
-            if (f && at + 4 <= end) {
-                std::memcpy(q, f + at, 4 * sizeof(float));
-            } else {
-                q[0] = f ? f[at] : 0.0f, q[1] = f ? f[at + 1] : 0.0f, q[2] = f ? f[at + 2] : 0.0f, q[3] = 0.0f;
+    // Every level usable and every lane's 16 bytes inside its face (all but a vector holding a
+    // level's last texel): the copies need no test per texel.
+    if (chain.all_usable && hn::AllTrue(di, hn::Lt(hn::Add(idx11, hn::Set(di, 3)), floats))) {
+        for (size_t j = 0; j < N; ++j) {
+            const float* f = chain.face[lev[j]][faces[j]];
+            for (int c = 0; c < 4; ++c) std::memcpy(&quad[c][4 * j], f + idx[c][j], 4 * sizeof(float));
+        }
+    } else {
+        for (size_t j = 0; j < N; ++j) {
+            const float* f = chain.face[lev[j]][faces[j]];
+            const int32_t end = chain.floats[lev[j]];
+            for (int c = 0; c < 4; ++c) {
+                float* q = &quad[c][4 * j];
+                const int32_t at = idx[c][j];
+                if (f && at + 4 <= end) {
+                    std::memcpy(q, f + at, 4 * sizeof(float));
+                } else {
+                    q[0] = f ? f[at] : 0.0f, q[1] = f ? f[at + 1] : 0.0f, q[2] = f ? f[at + 2] : 0.0f, q[3] = 0.0f;
+                }
             }
         }
     }
@@ -449,6 +464,7 @@ void probe_lighting_batch_simd(const ProbeView& probe, const ProbeInputs& in, fl
     }
     if (map) {
         chain.levels = int(map->levels.size());
+        chain.all_usable = true;
         for (int i = 0; i < chain.levels; ++i) {
             const CubeLevel& level = map->levels[size_t(i)];
             chain.size[i] = float(level.size);
@@ -457,6 +473,7 @@ void probe_lighting_batch_simd(const ProbeView& probe, const ProbeInputs& in, fl
             const size_t need = usable ? size_t(level.size) * size_t(level.size) * 3 : 0;
             for (const std::vector<float>& f : level.face) usable = usable && f.size() >= need;
             for (int f = 0; f < kCubeFaces; ++f) chain.face[i][f] = usable ? level.face[f].data() : nullptr;
+            chain.all_usable = chain.all_usable && usable;
             chain.floats[i] = int32_t(need);
         }
     }
