@@ -100,13 +100,24 @@ HWY_INLINE void FaceSt(DF df, VF dx, VF dy, VF dz, VI& face, VF& s, VF& t) {
     t = ClampSt(df, hn::Mul(hn::Add(hn::Div(tc, ma), one), half));
 }
 
-// probe.cpp's bilinear on each lane's own level: coordinates in lanes, the 4 x 3 texel
-// values by per-lane loads (zeros where the level is not usable), the blend in lanes.
-HWY_INLINE void Bilinear(DF df, const Chain& chain, VI level, VI face, VF s, VF t, VF& out_x, VF& out_y, VF& out_z) {
+// One level's texel fetch for a vector of lanes: each lane's level and the float index of its
+// four texels (x0 y0, x1 y0, x0 y1, x1 y1), staged in arrays (SVE vectors cannot be members).
+struct alignas(64) TexelFetch {
+    int32_t lev[kMaxLanes];
+    int32_t idx[4][kMaxLanes];
+    bool inside;  // every level usable and every lane's 16 bytes inside its face: no test per texel
+};
+
+// Texels, one 16-byte row of four floats a lane and corner: the texel's three floats and a
+// fourth that is not used (the next texel's red).
+using TexelRows = float[4][4 * kMaxLanes];
+
+// probe.cpp's bilinear coordinates on each lane's own level: the texel indices into `fetch`,
+// the fractions into fx, fy.
+HWY_INLINE void PrepareBilinear(DF df, const Chain& chain, VI level, VF s, VF t, TexelFetch& fetch, VF& fx, VF& fy) {
     const DI di;
     const size_t N = hn::Lanes(df);
-    HWY_ALIGN int32_t lev[kMaxLanes];
-    hn::Store(level, di, lev);
+    hn::Store(level, di, fetch.lev);
     // The lanes' level sizes: one permute of the chain's table when it fits a vector (every
     // x86 chain of up to 16 levels on AVX-512), else per-lane loads.
     VF fsize;
@@ -119,62 +130,87 @@ HWY_INLINE void Bilinear(DF df, const Chain& chain, VI level, VI face, VF s, VF 
     } else {
         HWY_ALIGN float sizes[kMaxLanes];
         HWY_ALIGN int32_t lasts[kMaxLanes], ends[kMaxLanes];
-        for (size_t j = 0; j < N; ++j)
-            sizes[j] = chain.size[lev[j]], lasts[j] = chain.last[lev[j]], ends[j] = chain.floats[lev[j]];
+        for (size_t j = 0; j < N; ++j) {
+            const int32_t l = fetch.lev[j];
+            sizes[j] = chain.size[l], lasts[j] = chain.last[l], ends[j] = chain.floats[l];
+        }
         fsize = hn::Load(df, sizes);
         last = hn::Load(di, lasts);
         floats = hn::Load(di, ends);
     }
-    const VF half = hn::Set(df, 0.5f), one = hn::Set(df, 1.0f);
+    const VF half = hn::Set(df, 0.5f);
     const VF u = hn::Sub(hn::Mul(s, fsize), half), v = hn::Sub(hn::Mul(t, fsize), half);
     const VF u0 = hn::Floor(u), v0 = hn::Floor(v);
-    const VF fx = hn::Sub(u, u0), fy = hn::Sub(v, v0);
+    fx = hn::Sub(u, u0), fy = hn::Sub(v, v0);
     const VI x0i = hn::ConvertTo(di, u0), y0i = hn::ConvertTo(di, v0);
     const VI ione = hn::Set(di, 1), izero = hn::Zero(di), three = hn::Set(di, 3);
     const VI x0 = hn::Max(x0i, izero), y0 = hn::Max(y0i, izero);
     const VI x1 = hn::Min(hn::Add(x0i, ione), last), y1 = hn::Min(hn::Add(y0i, ione), last);
     const VI isize = hn::ConvertTo(di, fsize);
     const VI row0 = hn::Mul(y0, isize), row1 = hn::Mul(y1, isize);
-    HWY_ALIGN int32_t idx[4][kMaxLanes], faces[kMaxLanes];
     const VI idx11 = hn::Mul(hn::Add(row1, x1), three);  // the largest of the four (y1 >= y0, x1 >= x0)
-    hn::Store(hn::Mul(hn::Add(row0, x0), three), di, idx[0]);
-    hn::Store(hn::Mul(hn::Add(row0, x1), three), di, idx[1]);
-    hn::Store(hn::Mul(hn::Add(row1, x0), three), di, idx[2]);
-    hn::Store(idx11, di, idx[3]);
-    hn::Store(face, di, faces);
-    // Each texel's three floats by one 16-byte copy into a lane-interleaved row per corner
-    // (its fourth float, the next texel's red, is not used), then split into channels by
-    // LoadInterleaved4: a third of the per-lane loads and stores of three floats each, the same
-    // values. A texel whose 16 bytes would pass its face's end (the last one, a 1x1 level) is
-    // copied by floats; a missing face gives zeros.
-    HWY_ALIGN float quad[4][4 * kMaxLanes];
-    // Every level usable and every lane's 16 bytes inside its face (all but a vector holding a
-    // level's last texel): the copies need no test per texel.
-    if (chain.all_usable && hn::AllTrue(di, hn::Lt(hn::Add(idx11, hn::Set(di, 3)), floats))) {
+    hn::Store(hn::Mul(hn::Add(row0, x0), three), di, fetch.idx[0]);
+    hn::Store(hn::Mul(hn::Add(row0, x1), three), di, fetch.idx[1]);
+    hn::Store(hn::Mul(hn::Add(row1, x0), three), di, fetch.idx[2]);
+    hn::Store(idx11, di, fetch.idx[3]);
+    fetch.inside = chain.all_usable && hn::AllTrue(di, hn::Lt(hn::Add(idx11, hn::Set(di, 3)), floats));
+}
+
+// Each texel's three floats by one 16-byte copy into a lane-interleaved row per corner, split
+// into channels by LoadInterleaved4 (BlendTexels): a third of the per-lane loads and stores of
+// three floats each, the same values. Without fetch.inside, a texel whose 16 bytes would pass
+// its face's end (the last one, a 1x1 level) is copied by floats, and a missing face gives zeros.
+HWY_INLINE void CopyTexels(const Chain& chain, const TexelFetch& fetch, const int32_t* faces, size_t N,
+                           TexelRows& rows) {
+    if (fetch.inside) {
         for (size_t j = 0; j < N; ++j) {
-            const float* f = chain.face[lev[j]][faces[j]];
-            for (int c = 0; c < 4; ++c) std::memcpy(&quad[c][4 * j], f + idx[c][j], 4 * sizeof(float));
+            const float* f = chain.face[fetch.lev[j]][faces[j]];
+            for (int c = 0; c < 4; ++c) std::memcpy(&rows[c][4 * j], f + fetch.idx[c][j], 4 * sizeof(float));
         }
-    } else {
-        for (size_t j = 0; j < N; ++j) {
-            const float* f = chain.face[lev[j]][faces[j]];
-            const int32_t end = chain.floats[lev[j]];
-            for (int c = 0; c < 4; ++c) {
-                float* q = &quad[c][4 * j];
-                const int32_t at = idx[c][j];
-                if (f && at + 4 <= end) {
-                    std::memcpy(q, f + at, 4 * sizeof(float));
-                } else {
-                    q[0] = f ? f[at] : 0.0f, q[1] = f ? f[at + 1] : 0.0f, q[2] = f ? f[at + 2] : 0.0f, q[3] = 0.0f;
-                }
+        return;
+    }
+    for (size_t j = 0; j < N; ++j) {
+        const float* f = chain.face[fetch.lev[j]][faces[j]];
+        const int32_t end = chain.floats[fetch.lev[j]];
+        for (int c = 0; c < 4; ++c) {
+            float* q = &rows[c][4 * j];
+            const int32_t at = fetch.idx[c][j];
+            if (f && at + 4 <= end) {
+                std::memcpy(q, f + at, 4 * sizeof(float));
+            } else {
+                q[0] = f ? f[at] : 0.0f, q[1] = f ? f[at + 1] : 0.0f, q[2] = f ? f[at + 2] : 0.0f, q[3] = 0.0f;
             }
         }
     }
+}
+
+// The two levels of a trilinear lookup by one loop over the lanes (each lane's face once).
+HWY_INLINE void CopyTexels2(const Chain& chain, const TexelFetch& a, const TexelFetch& b, const int32_t* faces,
+                            size_t N, TexelRows& rows_a, TexelRows& rows_b) {
+    if (!a.inside || !b.inside) {
+        CopyTexels(chain, a, faces, N, rows_a);
+        CopyTexels(chain, b, faces, N, rows_b);
+        return;
+    }
+    for (size_t j = 0; j < N; ++j) {
+        const int32_t face = faces[j];
+        const float* fa = chain.face[a.lev[j]][face];
+        const float* fb = chain.face[b.lev[j]][face];
+        for (int c = 0; c < 4; ++c) {
+            std::memcpy(&rows_a[c][4 * j], fa + a.idx[c][j], 4 * sizeof(float));
+            std::memcpy(&rows_b[c][4 * j], fb + b.idx[c][j], 4 * sizeof(float));
+        }
+    }
+}
+
+// probe.cpp's bilinear blend of the staged texels.
+HWY_INLINE void BlendTexels(DF df, const TexelRows& rows, VF fx, VF fy, VF& out_x, VF& out_y, VF& out_z) {
     VF r00, g00, b00, r10, g10, b10, r01, g01, b01, r11, g11, b11, unused;
-    hn::LoadInterleaved4(df, quad[0], r00, g00, b00, unused);
-    hn::LoadInterleaved4(df, quad[1], r10, g10, b10, unused);
-    hn::LoadInterleaved4(df, quad[2], r01, g01, b01, unused);
-    hn::LoadInterleaved4(df, quad[3], r11, g11, b11, unused);
+    hn::LoadInterleaved4(df, rows[0], r00, g00, b00, unused);
+    hn::LoadInterleaved4(df, rows[1], r10, g10, b10, unused);
+    hn::LoadInterleaved4(df, rows[2], r01, g01, b01, unused);
+    hn::LoadInterleaved4(df, rows[3], r11, g11, b11, unused);
+    const VF one = hn::Set(df, 1.0f);
     const VF gx = hn::Sub(one, fx), gy = hn::Sub(one, fy);
     const auto blend = [&](VF t00, VF t10, VF t01, VF t11) {
         const VF top = hn::Add(hn::Mul(t00, gx), hn::Mul(t10, fx));
@@ -189,23 +225,34 @@ HWY_INLINE void Bilinear(DF df, const Chain& chain, VI level, VI face, VF s, VF 
 // probe.cpp's sample_cube_lod: c0 where the fraction is 0, else c0 (1 - f) + c1 f.
 HWY_INLINE void SampleLod(DF df, const Chain& chain, VF dx, VF dy, VF dz, VF lod, VF& out_x, VF& out_y, VF& out_z) {
     const DI di;
+    const size_t N = hn::Lanes(df);
     VI face;
     VF s, t;
     FaceSt(df, dx, dy, dz, face, s, t);
+    HWY_ALIGN int32_t faces[kMaxLanes];
+    hn::Store(face, di, faces);
     const VF l = Clamp(lod, hn::Zero(df), hn::Set(df, float(chain.levels - 1)));
     const VF l0 = hn::Floor(l);
     const VF f = hn::Sub(l, l0);
     const VI i0 = hn::ConvertTo(di, l0);
-    const VI i1 = hn::Min(hn::Add(i0, hn::Set(di, 1)), hn::Set(di, chain.levels - 1));
-    VF c0x, c0y, c0z;
-    Bilinear(df, chain, i0, face, s, t, c0x, c0y, c0z);
     const MF exact = hn::Eq(f, hn::Zero(df));
+    TexelFetch fetch0;
+    HWY_ALIGN TexelRows rows0;
+    VF fx0, fy0, c0x, c0y, c0z;
+    PrepareBilinear(df, chain, i0, s, t, fetch0, fx0, fy0);
     if (hn::AllTrue(df, exact)) {
-        out_x = c0x, out_y = c0y, out_z = c0z;
+        CopyTexels(chain, fetch0, faces, N, rows0);
+        BlendTexels(df, rows0, fx0, fy0, out_x, out_y, out_z);
         return;
     }
-    VF c1x, c1y, c1z;
-    Bilinear(df, chain, i1, face, s, t, c1x, c1y, c1z);
+    const VI i1 = hn::Min(hn::Add(i0, hn::Set(di, 1)), hn::Set(di, chain.levels - 1));
+    TexelFetch fetch1;
+    HWY_ALIGN TexelRows rows1;
+    VF fx1, fy1, c1x, c1y, c1z;
+    PrepareBilinear(df, chain, i1, s, t, fetch1, fx1, fy1);
+    CopyTexels2(chain, fetch0, fetch1, faces, N, rows0, rows1);
+    BlendTexels(df, rows0, fx0, fy0, c0x, c0y, c0z);
+    BlendTexels(df, rows1, fx1, fy1, c1x, c1y, c1z);
     const VF g = hn::Sub(hn::Set(df, 1.0f), f);
     const VF bx = hn::Add(hn::Mul(c0x, g), hn::Mul(c1x, f)), by = hn::Add(hn::Mul(c0y, g), hn::Mul(c1y, f)),
              bz = hn::Add(hn::Mul(c0z, g), hn::Mul(c1z, f));
