@@ -185,8 +185,7 @@ struct Renderer::Impl {
     struct TileKernels {
         void (*raster_triangles)(const SetupTriangle* const* tris, uint32_t count, const TileRegion& tile, float* depth,
                                  uint32_t* ids, RasterCounts& counts);
-        void (Impl::*gather_visible)(TileScratch& s, const TileRegion& region, const SetupTriangle* const* bin,
-                                     uint32_t count, GatherCounts& gc, Frame& frame);
+        GatherTriangleFn (*gather_triangle)();  // the per-triangle gather
         void (*resolve_tile)(const TileRegion& tile, const uint32_t* ids, const float* r, const float* g,
                              const float* b, const float background[3], float* frame_rgb, int frame_width);
         void (*resolve_tile_srgb8)(const TileRegion& tile, const uint32_t* ids, const float* r, const float* g,
@@ -252,9 +251,8 @@ struct Renderer::Impl {
                      Frame& frame);
     void gather_tile(TileScratch& s, const TileRegion& region, const SetupTriangle* const* bin, uint32_t count,
                      Frame& frame);
-    template <auto Gather>
     void gather_visible(TileScratch& s, const TileRegion& region, const SetupTriangle* const* bin, uint32_t count,
-                        GatherCounts& gc, Frame& frame);
+                        GatherTriangleFn gather, GatherCounts& gc, Frame& frame);
     void rain_tile(TileScratch& s, int tile_index, const TileRegion& region, Frame& frame);
     void resolve_tile(TileScratch& s, const TileRegion& region, Frame& frame);
 

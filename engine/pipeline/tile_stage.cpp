@@ -94,7 +94,7 @@ void Renderer::Impl::gather_tile(TileScratch& s, const TileRegion& region, const
     s.batch->count = 0;
     s.batch_material = -1;
     s.batch_probe = -1;
-    (this->*tile->gather_visible)(s, region, bin, count, gc, frame);
+    gather_visible(s, region, bin, count, tile->gather_triangle(), gc, frame);
     flush_batch(s, region, frame);
     // Flushes inside the loop are shading and writing time, timed there.
     const double gather_ms = ms_since(start) - (s.shade_ms + s.write_ms - flushed_before);
@@ -103,11 +103,10 @@ void Renderer::Impl::gather_tile(TileScratch& s, const TileRegion& region, const
     if (settings.profile) profile_tile_gather(s, region, gather_ms, frame);
 }
 
-// The gather loop over a tile's bin list with one gather kernel (TileKernels::gather_visible):
+// The gather loop over a tile's bin list with one gather kernel (TileKernels::gather_triangle):
 // a batch is shaded when the material or probe changes or the next triangle may not fit.
-template <auto Gather>
 void Renderer::Impl::gather_visible(TileScratch& s, const TileRegion& region, const SetupTriangle* const* bin,
-                                    uint32_t count, GatherCounts& gc, Frame& frame) {
+                                    uint32_t count, GatherTriangleFn gather, GatherCounts& gc, Frame& frame) {
     GatherBatch& batch = *s.batch;
     for (uint32_t k = 0; k < count; ++k) {
         if (!s.seen[k]) continue;
@@ -129,7 +128,7 @@ void Renderer::Impl::gather_visible(TileScratch& s, const TileRegion& region, co
         g.derivatives = iv.derivatives;
         g.needs_uv = iv.needs_uv;
         g.needs_position = iv.needs_position;
-        Gather(g, k, region, s.ids, batch, gc);
+        gather(g, k, region, s.ids, batch, gc);
     }
 }
 
@@ -153,9 +152,10 @@ void Renderer::Impl::resolve_tile(TileScratch& s, const TileRegion& region, Fram
 }
 
 const Renderer::Impl::TileKernels& Renderer::Impl::tile_kernels(KernelPath path) {
-    static const TileKernels simd{raster_triangles_simd, &Impl::gather_visible<gather_triangle_simd>, resolve_tile_simd,
+    static const TileKernels simd{raster_triangles_simd, gather_triangle_simd_target, resolve_tile_simd,
                                   resolve_tile_srgb8_simd};
-    static const TileKernels reference{raster_triangles_reference, &Impl::gather_visible<gather_triangle_reference>,
+    static const TileKernels reference{raster_triangles_reference,
+                                       [] { return GatherTriangleFn(gather_triangle_reference); },
                                        resolve_tile_reference, resolve_tile_srgb8_reference};
     return path == KernelPath::Simd ? simd : reference;
 }

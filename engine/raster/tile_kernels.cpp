@@ -552,5 +552,9 @@ void gather_triangle_simd(const GatherTriangle& g, uint32_t id, const TileRegion
                           GatherBatch& batch, GatherCounts& counts) {
     HWY_DYNAMIC_DISPATCH(GatherTriangle)(g, id, tile, ids, batch, counts);
 }
+
+// Before the first dispatch the table's entry is Highway's initializer, which chooses the
+// target and calls it: still the right function, once.
+GatherTriangleFn gather_triangle_simd_target() { return &HWY_DYNAMIC_DISPATCH(GatherTriangle); }
 }  // namespace wc
 #endif

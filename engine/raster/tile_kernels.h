@@ -6,6 +6,7 @@
 
 #include "engine/raster/raster.h"
 
+#include <algorithm>
 #include <cstdint>
 
 namespace wc {
@@ -98,6 +99,11 @@ void gather_triangle_reference(const GatherTriangle& tri, uint32_t id, const Til
                                GatherBatch& batch, GatherCounts& counts);
 void gather_triangle_simd(const GatherTriangle& tri, uint32_t id, const TileRegion& tile, const uint32_t* ids,
                           GatherBatch& batch, GatherCounts& counts);
+// The SIMD gather of the target the dispatch chose, for a caller that calls it per triangle:
+// one indirect call instead of gather_triangle_simd's dispatch each time.
+using GatherTriangleFn = void (*)(const GatherTriangle&, uint32_t, const TileRegion&, const uint32_t*, GatherBatch&,
+                                  GatherCounts&);
+GatherTriangleFn gather_triangle_simd_target();
 
 // Writes the tile's colours (block-major planes, as ids) into the rows of a linear RGB
 // framebuffer `frame_width` pixels wide, and `background` where ids holds kNoTriangle.
@@ -117,6 +123,12 @@ void resolve_tile_srgb8_simd(const TileRegion& tile, const uint32_t* ids, const 
                              int frame_width);
 
 // Number of pixels of the triangle's bounds inside the tile (an upper bound of what it appends).
-uint32_t bounds_pixels_in_tile(const SetupTriangle& tri, const TileRegion& tile);
+// Inline: the gather loop asks it per triangle.
+inline uint32_t bounds_pixels_in_tile(const SetupTriangle& tri, const TileRegion& tile) {
+    const int lx0 = std::max(tri.min_x - tile.x0, 0), ly0 = std::max(tri.min_y - tile.y0, 0);
+    const int lx1 = std::min(tri.max_x - tile.x0, tile.width - 1), ly1 = std::min(tri.max_y - tile.y0, tile.height - 1);
+    if (lx0 > lx1 || ly0 > ly1) return 0;
+    return uint32_t(lx1 - lx0 + 1) * uint32_t(ly1 - ly0 + 1);
+}
 
 }  // namespace wc

@@ -42,12 +42,6 @@ inline float lerp3(const Bary& b, float a0, float a1, float a2) { return (b.b0 *
 
 }  // namespace
 
-uint32_t bounds_pixels_in_tile(const SetupTriangle& tri, const TileRegion& tile) {
-    LocalBounds lb = local_bounds(tri, tile);
-    if (lb.lx0 > lb.lx1 || lb.ly0 > lb.ly1) return 0;
-    return uint32_t(lb.lx1 - lb.lx0 + 1) * uint32_t(lb.ly1 - lb.ly0 + 1);
-}
-
 void raster_triangle_reference(const SetupTriangle& tri, uint32_t id, const TileRegion& tile, float* depth,
                                uint32_t* ids, RasterCounts& counts) {
     LocalBounds lb = local_bounds(tri, tile);
