@@ -156,19 +156,12 @@ HWY_INLINE void PrepareBilinear(DF df, const Chain& chain, VI level, VF s, VF t,
     fetch.inside = chain.all_usable && hn::AllTrue(di, hn::Lt(hn::Add(idx11, hn::Set(di, 3)), floats));
 }
 
-// Each texel's three floats by one 16-byte copy into a lane-interleaved row per corner, split
-// into channels by LoadInterleaved4 (BlendTexels): a third of the per-lane loads and stores of
-// three floats each, the same values. Without fetch.inside, a texel whose 16 bytes would pass
-// its face's end (the last one, a 1x1 level) is copied by floats, and a missing face gives zeros.
-HWY_INLINE void CopyTexels(const Chain& chain, const TexelFetch& fetch, const int32_t* faces, size_t N,
-                           TexelRows& rows) {
-    if (fetch.inside) {
-        for (size_t j = 0; j < N; ++j) {
-            const float* f = chain.face[fetch.lev[j]][faces[j]];
-            for (int c = 0; c < 4; ++c) std::memcpy(&rows[c][4 * j], f + fetch.idx[c][j], 4 * sizeof(float));
-        }
-        return;
-    }
+// Without fetch.inside: a texel whose 16 bytes would pass its face's end (the last one, a 1x1
+// level) is copied by floats, and a missing face gives zeros. Out of line: it is rare, and
+// inlined into every caller it made the probe loop that llvm-mca prices (perf/mca.py) twice as
+// long.
+HWY_NOINLINE void CopyTexelsChecked(const Chain& chain, const TexelFetch& fetch, const int32_t* faces, size_t N,
+                                    TexelRows& rows) {
     for (size_t j = 0; j < N; ++j) {
         const float* f = chain.face[fetch.lev[j]][faces[j]];
         const int32_t end = chain.floats[fetch.lev[j]];
@@ -184,12 +177,33 @@ HWY_INLINE void CopyTexels(const Chain& chain, const TexelFetch& fetch, const in
     }
 }
 
+// Each texel's three floats by one 16-byte copy into a lane-interleaved row per corner, split
+// into channels by LoadInterleaved4 (BlendTexels): a third of the per-lane loads and stores of
+// three floats each, the same values.
+HWY_INLINE void CopyTexels(const Chain& chain, const TexelFetch& fetch, const int32_t* faces, size_t N,
+                           TexelRows& rows) {
+    if (!fetch.inside) {
+        CopyTexelsChecked(chain, fetch, faces, N, rows);
+        return;
+    }
+    for (size_t j = 0; j < N; ++j) {
+        const float* f = chain.face[fetch.lev[j]][faces[j]];
+        for (int c = 0; c < 4; ++c) std::memcpy(&rows[c][4 * j], f + fetch.idx[c][j], 4 * sizeof(float));
+    }
+}
+
+// Two levels where one is not inside (out of line, as CopyTexelsChecked).
+HWY_NOINLINE void CopyTexelsEach(const Chain& chain, const TexelFetch& a, const TexelFetch& b, const int32_t* faces,
+                                 size_t N, TexelRows& rows_a, TexelRows& rows_b) {
+    CopyTexels(chain, a, faces, N, rows_a);
+    CopyTexels(chain, b, faces, N, rows_b);
+}
+
 // The two levels of a trilinear lookup by one loop over the lanes (each lane's face once).
 HWY_INLINE void CopyTexels2(const Chain& chain, const TexelFetch& a, const TexelFetch& b, const int32_t* faces,
                             size_t N, TexelRows& rows_a, TexelRows& rows_b) {
     if (!a.inside || !b.inside) {
-        CopyTexels(chain, a, faces, N, rows_a);
-        CopyTexels(chain, b, faces, N, rows_b);
+        CopyTexelsEach(chain, a, b, faces, N, rows_a, rows_b);
         return;
     }
     for (size_t j = 0; j < N; ++j) {
@@ -236,22 +250,26 @@ HWY_INLINE void SampleLod(DF df, const Chain& chain, VF dx, VF dy, VF dz, VF lod
     const VF f = hn::Sub(l, l0);
     const VI i0 = hn::ConvertTo(di, l0);
     const MF exact = hn::Eq(f, hn::Zero(df));
-    TexelFetch fetch0;
-    HWY_ALIGN TexelRows rows0;
-    VF fx0, fy0, c0x, c0y, c0z;
+    // Level 0's coordinates, copies (with level 1's, in one loop, unless every lane is exact)
+    // and blend, then level 1's blend: one copy of each part in the loop (llvm-mca charges
+    // every block of it, perf/mca.py).
+    TexelFetch fetch0, fetch1;
+    HWY_ALIGN TexelRows rows0, rows1;
+    VF fx0, fy0, fx1 = hn::Zero(df), fy1 = hn::Zero(df), c0x, c0y, c0z, c1x, c1y, c1z;
     PrepareBilinear(df, chain, i0, s, t, fetch0, fx0, fy0);
-    if (hn::AllTrue(df, exact)) {
+    const bool all_exact = hn::AllTrue(df, exact);
+    const VI i1 = hn::Min(hn::Add(i0, hn::Set(di, 1)), hn::Set(di, chain.levels - 1));
+    if (all_exact) {
         CopyTexels(chain, fetch0, faces, N, rows0);
-        BlendTexels(df, rows0, fx0, fy0, out_x, out_y, out_z);
+    } else {
+        PrepareBilinear(df, chain, i1, s, t, fetch1, fx1, fy1);
+        CopyTexels2(chain, fetch0, fetch1, faces, N, rows0, rows1);
+    }
+    BlendTexels(df, rows0, fx0, fy0, c0x, c0y, c0z);
+    if (all_exact) {
+        out_x = c0x, out_y = c0y, out_z = c0z;
         return;
     }
-    const VI i1 = hn::Min(hn::Add(i0, hn::Set(di, 1)), hn::Set(di, chain.levels - 1));
-    TexelFetch fetch1;
-    HWY_ALIGN TexelRows rows1;
-    VF fx1, fy1, c1x, c1y, c1z;
-    PrepareBilinear(df, chain, i1, s, t, fetch1, fx1, fy1);
-    CopyTexels2(chain, fetch0, fetch1, faces, N, rows0, rows1);
-    BlendTexels(df, rows0, fx0, fy0, c0x, c0y, c0z);
     BlendTexels(df, rows1, fx1, fy1, c1x, c1y, c1z);
     const VF g = hn::Sub(hn::Set(df, 1.0f), f);
     const VF bx = hn::Add(hn::Mul(c0x, g), hn::Mul(c1x, f)), by = hn::Add(hn::Mul(c0y, g), hn::Mul(c1y, f)),
