@@ -62,6 +62,7 @@ static_assert(sizeof(FrameCounters) == 18 * sizeof(uint64_t), "FrameCounters::op
 // `raster + gather + shade + write` relates to `tiles` by the thread count.
 struct FrameTimings {
     double vertex_ms = 0, setup_bin_ms = 0, merge_ms = 0, tiles_ms = 0, total_ms = 0;
+    double merge_serial_ms = 0;  // the part of merge_ms on one thread (the prefix over tiles and chunks)
     double raster_thread_ms = 0, gather_thread_ms = 0, shade_thread_ms = 0, write_thread_ms = 0;
 };
 

@@ -237,7 +237,8 @@ void Renderer::Impl::clip_and_bin(Chunk& chunk, const std::array<glm::vec4, 3>& 
 // Submission order per tile: chunk order, then each chunk's bin order. The serial part is the
 // prefix over (tile, chunk) of the chunks' counts, which turns them into each chunk's first slot
 // in each tile's list; the chunks then fill their slots in parallel.
-void Renderer::Impl::merge_bins() {
+void Renderer::Impl::merge_bins(FrameTimings& tm) {
+    const auto start = pipeline_detail::Clock::now();
     const size_t tile_count = size_t(tiles_x) * tiles_y;
     tile_offsets.resize(tile_count + 1);
     uint32_t total = 0;
@@ -251,6 +252,7 @@ void Renderer::Impl::merge_bins() {
     }
     tile_offsets[tile_count] = total;
     tile_triangles.resize(total);
+    tm.merge_serial_ms = pipeline_detail::ms_since(start);
     parallel_for(size_t(0), chunks.size(), [&](size_t k) {
         Chunk& c = chunks[k];
         for (const auto& [tile, index] : c.bins) tile_triangles[c.tile_start[tile]++] = &c.triangles[index].setup;

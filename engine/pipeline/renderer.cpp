@@ -153,7 +153,7 @@ void Renderer::Impl::run_stages(Frame& frame) {
     parallel_for(size_t(0), chunks.size(), [&](size_t c) { triangle_stage(chunks[c]); });
     tm.setup_bin_ms = ms_since(t);
     t = Clock::now();
-    merge_bins();
+    merge_bins(tm);
     tm.merge_ms = ms_since(t);
     t = Clock::now();
     rain_stage();

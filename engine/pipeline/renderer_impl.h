@@ -242,7 +242,7 @@ struct Renderer::Impl {
     void triangle_stage(Chunk& chunk);
     void clip_and_bin(Chunk& chunk, const std::array<glm::vec4, 3>& clip, CullMode cull, uint32_t source,
                       uint32_t instance, uint32_t mesh_triangle);
-    void merge_bins();
+    void merge_bins(FrameTimings& tm);
     void rain_stage();  // the frame's streaks, binned to tiles (renderer.cpp)
 
     // Tile stage (tile_stage.cpp).

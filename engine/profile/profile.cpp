@@ -35,7 +35,7 @@ std::vector<StageCost> frame_stages(const Frame& frame, const RainStats* rain) {
     std::vector<StageCost> s;
     s.push_back({"vertex", "wall", t.vertex_ms});
     s.push_back({"clip+setup+bin", "wall, parallel chunks", t.setup_bin_ms});
-    s.push_back({"bin merge", "wall, one thread", t.merge_ms, t.merge_ms});
+    s.push_back({"bin merge", "wall; its prefix on one thread", t.merge_ms, t.merge_serial_ms});
     s.push_back({"raster+depth", "tiles; one fused kernel: coverage and depth test are not timed apart",
                  t.raster_thread_ms * scale});
     s.push_back({"interpolation", "tiles; visible pixels, and helper lanes where a material reads derivatives",
