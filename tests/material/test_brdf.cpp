@@ -11,6 +11,8 @@
 #include "wetcloth/material/brdf.h"
 #include "wetcloth/material/colour.h"
 
+#include "tests/srgb8_steps.h"
+
 namespace {
 
 glm::vec3 random_unit(std::mt19937& rng) {
@@ -295,17 +297,9 @@ TEST_CASE("srgb8_encode_batch gives lrint(srgb_encode(x) * 255) for every kind o
         REQUIRE(mismatches == 0);
     }
     // Every step, and the float just below it, exactly: the table's boundaries are the curve's.
+    const std::vector<uint32_t> steps = wc::test::srgb8_steps();
     for (int k = 1; k < 256; ++k) {
-        uint32_t lo = 0, hi = 0x3f800000u;
-        while (lo < hi) {
-            const uint32_t mid = lo + (hi - lo) / 2;
-            float x;
-            std::memcpy(&x, &mid, sizeof x);
-            if (std::lrint(wc::srgb_encode(x) * 255.0f) >= k)
-                hi = mid;
-            else
-                lo = mid + 1;
-        }
+        const uint32_t lo = steps[size_t(k - 1)];
         float step, below;
         std::memcpy(&step, &lo, sizeof step);
         const uint32_t below_bits = lo - 1;

@@ -7,6 +7,7 @@
 #include "engine/raster/tile_kernels.h"
 #include "engine/raster/tile_kernels_internal.h"
 #include "tests/simd_targets.h"
+#include "tests/srgb8_steps.h"
 #include "tests/support.h"
 #include "wetcloth/material/colour.h"
 
@@ -321,21 +322,7 @@ TEST_CASE("the 8-bit tile resolve gives srgb8_encode_batch's bytes on every targ
                               std::numeric_limits<float>::infinity(),
                               -std::numeric_limits<float>::infinity(),
                               std::numeric_limits<float>::quiet_NaN()};
-    // The curve's 255 steps (first bit pattern of each 8-bit value), by bisection on the definition.
-    std::vector<uint32_t> steps;
-    for (int k = 1; k < 256; ++k) {
-        uint32_t lo = 0, hi = 0x3f800000u;
-        while (lo < hi) {
-            const uint32_t mid = lo + (hi - lo) / 2;
-            float x;
-            std::memcpy(&x, &mid, sizeof x);
-            if (std::lrint(wc::srgb_encode(x) * 255.0f) >= k)
-                hi = mid;
-            else
-                lo = mid + 1;
-        }
-        steps.push_back(lo);
-    }
+    const std::vector<uint32_t> steps = wc::test::srgb8_steps();  // the curve's 255 steps
     for (size_t i = 0; i < rgb.size(); ++i) {
         const uint32_t pick = rng() % 5;
         if (pick == 0) {
