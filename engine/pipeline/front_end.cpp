@@ -204,7 +204,8 @@ void Renderer::Impl::triangle_stage(Chunk& chunk) {
                 ++staged_count;
             }
         }
-        copy_records(chunk.triangles.data() + first_kept, staged, staged_count * sizeof(BinnedTriangle));
+        if (staged_count > 0)
+            copy_records(chunk.triangles.data() + first_kept, staged, staged_count * sizeof(BinnedTriangle));
     }
     cnt.bin_entries = chunk.bins.size();
 }

@@ -148,6 +148,7 @@ void SetupProjectedBatch(const SetupBatch& batch, int width, int height, SetupTr
 // tail of a vector by memcpy; then the fence that orders the streamed stores before the task's
 // completion is published.
 void StreamRecords(void* dst, const void* src, size_t bytes) {
+    if (bytes == 0) return;  // dst may then be an empty vector's null data()
     const hn::ScalableTag<uint8_t> d;
     const size_t N = hn::Lanes(d);
     auto* to = static_cast<uint8_t*>(dst);
@@ -167,7 +168,9 @@ namespace wc {
 HWY_EXPORT(SetupProjectedBatch);
 HWY_EXPORT(StreamRecords);
 
-void stream_records_reference(void* dst, const void* src, size_t bytes) { std::memcpy(dst, src, bytes); }
+void stream_records_reference(void* dst, const void* src, size_t bytes) {
+    if (bytes > 0) std::memcpy(dst, src, bytes);  // dst may be an empty vector's null data() otherwise
+}
 
 void stream_records_simd(void* dst, const void* src, size_t bytes) {
     HWY_DYNAMIC_DISPATCH(StreamRecords)(dst, src, bytes);

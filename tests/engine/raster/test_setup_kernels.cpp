@@ -94,6 +94,9 @@ TEST_CASE("streamed records equal memcpy's bytes on every target", "[raster][sim
     for (unsigned char& c : src) c = static_cast<unsigned char>(rng());
     // Whole records, one record, the tail of a vector (odd sizes), nothing; the byte past the
     // copy stays untouched.
+    // Nothing to copy, to and from null pointers (an empty vector's data()): no access.
+    wc::stream_records_reference(nullptr, nullptr, 0);
+    wc::test::for_each_target([&](const char*) { wc::stream_records_simd(nullptr, nullptr, 0); });
     for (size_t bytes : {size_t(0), size_t(1), size_t(63), size_t(64), size_t(100), size_t(192), size_t(577), kMax}) {
         INFO("bytes " << bytes);
         std::memset(expected, 0xa5, sizeof expected);
