@@ -122,13 +122,25 @@ void resolve_tile_srgb8_simd(const TileRegion& tile, const uint32_t* ids, const 
                              const float* b, const float background[3], float scale, uint8_t* frame_srgb8,
                              int frame_width);
 
+namespace detail {
+// Tile-local bounds of a triangle (inclusive); empty when lx0 > lx1 or ly0 > ly1.
+struct LocalBounds {
+    int lx0, ly0, lx1, ly1;
+    bool empty() const { return lx0 > lx1 || ly0 > ly1; }
+};
+inline LocalBounds local_bounds(const SetupTriangle& tri, const TileRegion& tile) {
+    return {std::max(tri.min_x - tile.x0, 0), std::max(tri.min_y - tile.y0, 0),
+            std::min(tri.max_x - tile.x0, tile.width - 1), std::min(tri.max_y - tile.y0, tile.height - 1)};
+}
+
+}  // namespace detail
+
 // Number of pixels of the triangle's bounds inside the tile (an upper bound of what it appends).
 // Inline: the gather loop asks it per triangle.
 inline uint32_t bounds_pixels_in_tile(const SetupTriangle& tri, const TileRegion& tile) {
-    const int lx0 = std::max(tri.min_x - tile.x0, 0), ly0 = std::max(tri.min_y - tile.y0, 0);
-    const int lx1 = std::min(tri.max_x - tile.x0, tile.width - 1), ly1 = std::min(tri.max_y - tile.y0, tile.height - 1);
-    if (lx0 > lx1 || ly0 > ly1) return 0;
-    return uint32_t(lx1 - lx0 + 1) * uint32_t(ly1 - ly0 + 1);
+    const detail::LocalBounds lb = detail::local_bounds(tri, tile);
+    if (lb.empty()) return 0;
+    return uint32_t(lb.lx1 - lb.lx0 + 1) * uint32_t(lb.ly1 - lb.ly0 + 1);
 }
 
 }  // namespace wc

@@ -10,16 +10,6 @@
 
 namespace wc::detail {
 
-// Tile-local bounds of a triangle (inclusive); empty when lx0 > lx1 or ly0 > ly1.
-struct LocalBounds {
-    int lx0, ly0, lx1, ly1;
-    bool empty() const { return lx0 > lx1 || ly0 > ly1; }
-};
-inline LocalBounds local_bounds(const SetupTriangle& tri, const TileRegion& tile) {
-    return {std::max(tri.min_x - tile.x0, 0), std::max(tri.min_y - tile.y0, 0),
-            std::min(tri.max_x - tile.x0, tile.width - 1), std::min(tri.max_y - tile.y0, tile.height - 1)};
-}
-
 // 2x2 quads of an 8x8 block touched by a 64-bit row-major pixel mask.
 inline int quads_touched(uint64_t mask) {
     uint64_t pairs = (mask | (mask >> 1)) & 0x5555555555555555ull;    // even columns

@@ -24,6 +24,10 @@ namespace hn = hwy::HWY_NAMESPACE;
 using DF = hn::ScalableTag<float>;
 using VF = hn::Vec<DF>;
 
+// A lane's code bit, above every outcode bit, for w <= 0 or NaN (project_vertex refuses it);
+// cleared before the outcode is stored.
+constexpr uint16_t kNoProjection = uint16_t(1) << 15;
+
 // Row r of m times (x, y, z, w), in glm's order.
 HWY_INLINE VF Row4(const glm::mat4& m, int r, VF x, VF y, VF z, VF w) {
     const DF df;
@@ -128,7 +132,7 @@ void TransformVertices(const VertexTransform& t, const VertexStreams& s, size_t 
                                       hn::Le(hn::Abs(cy), hn::Mul(hn::Set(df, t.guard_y), cw)));
         c = hn::Or(c, bit(hn::Not(in_guard), kOutGuard));
         // project_vertex: w > 0, then the float 1 / w and depth, and the position in doubles.
-        c = hn::Or(c, bit(hn::Not(hn::Gt(cw, zero)), uint16_t(1) << 15));  // w <= 0 or NaN: no projection
+        c = hn::Or(c, bit(hn::Not(hn::Gt(cw, zero)), kNoProjection));
         c = hn::IfThenElse(hn::RebindMask(di, finite), c, hn::Set(di, int32_t(kOutNonFinite)));
         hn::Store(c, di, code);
         const VF iw = hn::Div(one, cw);
@@ -142,8 +146,8 @@ void TransformVertices(const VertexTransform& t, const VertexStreams& s, size_t 
         for (size_t l = 0; l < N; ++l) {
             uint32_t lane = uint32_t(code[l]);
             if (lane != kOutNonFinite) {
-                const bool projectable = !(lane & (uint32_t(1) << 15)) && in_range[l] != 0;
-                lane &= 0x7fffu;
+                const bool projectable = !(lane & kNoProjection) && in_range[l] != 0;
+                lane &= ~uint32_t(kNoProjection);
                 if (!(lane & kClipBits)) {
                     if (projectable)
                         s.screen[k + l] = ScreenVertex{sx[l], sy[l], z[l], inv_w[l]};
