@@ -521,6 +521,65 @@ void ResolveTileSrgb8(const TileRegion& tile, const uint32_t* ids, const float* 
     }
 }
 
+// A batch's colours x scale as packed 8-bit sRGB words (EncodeSrgb8 per channel), a whole
+// vector at a time and the tail under a mask: nothing past n is read or written.
+void EncodeSrgb8Words(const float* r, const float* g, const float* b, float scale, uint32_t n, uint32_t* out) {
+    const hn::ScalableTag<float> df;
+    const hn::RebindToSigned<decltype(df)> di;
+    const size_t N = hn::Lanes(df);
+    const int32_t* words = srgb8_bucket_words();
+    const auto s = hn::Set(df, scale);
+    const auto pack = [&](hn::Vec<decltype(df)> cr, hn::Vec<decltype(df)> cg, hn::Vec<decltype(df)> cb) {
+        return hn::Or(EncodeSrgb8(df, hn::Mul(cr, s), words),
+                      hn::Or(hn::ShiftLeft<8>(EncodeSrgb8(df, hn::Mul(cg, s), words)),
+                             hn::ShiftLeft<16>(EncodeSrgb8(df, hn::Mul(cb, s), words))));
+    };
+    int32_t* o = reinterpret_cast<int32_t*>(out);
+    size_t k = 0;
+    for (; k + N <= n; k += N)
+        hn::StoreU(pack(hn::LoadU(df, r + k), hn::LoadU(df, g + k), hn::LoadU(df, b + k)), di, o + k);
+    if (k < n) {
+        const auto m = hn::FirstN(df, n - k);
+        const auto word =
+            pack(hn::MaskedLoad(m, df, r + k), hn::MaskedLoad(m, df, g + k), hn::MaskedLoad(m, df, b + k));
+        hn::BlendedStore(word, hn::RebindMask(di, m), di, o + k);
+    }
+}
+
+// One vector of a tile row of packed words (the background's where nothing was drawn),
+// interleaved into the RGB8 row at `out`.
+template <class DI>
+HWY_INLINE void ResolveRowVectorPacked(DI di, const uint32_t* ids, const uint32_t* words, int p, uint32_t background,
+                                       uint8_t* out) {
+    const hn::Rebind<uint8_t, DI> d8;
+    const auto drawn_ids = LoadTileRow(di, reinterpret_cast<const int32_t*>(ids), p);
+    const auto empty = hn::Eq(drawn_ids, hn::Set(di, int32_t(kNoTriangle)));
+    const auto w = hn::IfThenElse(empty, hn::Set(di, int32_t(background)),
+                                  LoadTileRow(di, reinterpret_cast<const int32_t*>(words), p));
+    const auto byte = hn::Set(di, 0xff);
+    hn::StoreInterleaved3(hn::DemoteTo(d8, hn::And(w, byte)), hn::DemoteTo(d8, hn::And(hn::ShiftRight<8>(w), byte)),
+                          hn::DemoteTo(d8, hn::ShiftRight<16>(w)), d8, out);
+}
+
+// ResolveTileSrgb8's row walk over the tile's packed words.
+void ResolveTilePacked(const TileRegion& tile, const uint32_t* ids, const uint32_t* words, uint32_t background,
+                       uint8_t* frame_srgb8, int frame_width) {
+    const hn::CappedTag<int32_t, 16> d16;
+    const hn::CappedTag<int32_t, 8> d8;
+    const int N = int(hn::Lanes(d8));
+    for (int ly = 0; ly < tile.height; ++ly) {
+        uint8_t* row = frame_srgb8 + (size_t(tile.y0 + ly) * size_t(frame_width) + size_t(tile.x0)) * 3;
+        int lx = 0;
+        if constexpr (hn::MaxLanes(hn::CappedTag<int32_t, 16>()) == 16)  // and Lanes 16: see ResolveTile
+            for (; hn::Lanes(d16) == 16 && lx + 16 <= tile.width; lx += 16)
+                ResolveRowVectorPacked(d16, ids, words, tile_pixel_index(lx, ly), background, row + 3 * lx);
+        for (; lx + N <= tile.width; lx += N)
+            ResolveRowVectorPacked(d8, ids, words, tile_pixel_index(lx, ly), background, row + 3 * lx);
+        for (; lx < tile.width; ++lx)
+            detail::resolve_pixel_packed(ids, words, tile_pixel_index(lx, ly), background, row + 3 * lx);
+    }
+}
+
 }  // namespace HWY_NAMESPACE
 }  // namespace wc
 HWY_AFTER_NAMESPACE();
@@ -531,6 +590,17 @@ HWY_EXPORT(RasterTriangles);
 HWY_EXPORT(GatherTriangle);
 HWY_EXPORT(ResolveTile);
 HWY_EXPORT(ResolveTileSrgb8);
+HWY_EXPORT(EncodeSrgb8Words);
+HWY_EXPORT(ResolveTilePacked);
+
+void encode_srgb8_words_simd(const float* r, const float* g, const float* b, float scale, uint32_t n, uint32_t* out) {
+    HWY_DYNAMIC_DISPATCH(EncodeSrgb8Words)(r, g, b, scale, n, out);
+}
+
+void resolve_tile_packed_simd(const TileRegion& tile, const uint32_t* ids, const uint32_t* words, uint32_t background,
+                              uint8_t* frame_srgb8, int frame_width) {
+    HWY_DYNAMIC_DISPATCH(ResolveTilePacked)(tile, ids, words, background, frame_srgb8, frame_width);
+}
 
 void resolve_tile_srgb8_simd(const TileRegion& tile, const uint32_t* ids, const float* r, const float* g,
                              const float* b, const float background[3], float scale, uint8_t* frame_srgb8,

@@ -122,7 +122,25 @@ void resolve_tile_srgb8_simd(const TileRegion& tile, const uint32_t* ids, const 
                              const float* b, const float background[3], float scale, uint8_t* frame_srgb8,
                              int frame_width);
 
+// The packed 8-bit path, for a tile whose colours need no float blend after shading (no rain
+// over it): each shading batch encodes its colours x `scale` to 8-bit sRGB words, r | g << 8 |
+// b << 16 (the bytes srgb8_encode_batch gives), which the caller scatters into the tile's word
+// plane (block-major, as ids); the resolve then unpacks the plane, and `background` (a word)
+// where ids holds kNoTriangle, into the RGB8 rows. The same bytes as resolve_tile_srgb8 over
+// the float planes, at one store per pixel instead of three and no encoding in the tile pass.
+inline uint32_t pack_srgb8(const uint8_t rgb[3]) {
+    return uint32_t(rgb[0]) | uint32_t(rgb[1]) << 8 | uint32_t(rgb[2]) << 16;
+}
+void encode_srgb8_words_reference(const float* r, const float* g, const float* b, float scale, uint32_t n,
+                                  uint32_t* out);
+void encode_srgb8_words_simd(const float* r, const float* g, const float* b, float scale, uint32_t n, uint32_t* out);
+void resolve_tile_packed_reference(const TileRegion& tile, const uint32_t* ids, const uint32_t* words,
+                                   uint32_t background, uint8_t* frame_srgb8, int frame_width);
+void resolve_tile_packed_simd(const TileRegion& tile, const uint32_t* ids, const uint32_t* words, uint32_t background,
+                              uint8_t* frame_srgb8, int frame_width);
+
 namespace detail {
+// Tile-local boundsnamespace detail {
 // Tile-local bounds of a triangle (inclusive); empty when lx0 > lx1 or ly0 > ly1.
 struct LocalBounds {
     int lx0, ly0, lx1, ly1;

@@ -66,4 +66,10 @@ inline void resolve_pixel_srgb8(const uint32_t* ids, const float* r, const float
     srgb8_encode_batch(rgb, scale, out, 3);
 }
 
+// One framebuffer pixel of the packed resolve: its word, or the background's.
+inline void resolve_pixel_packed(const uint32_t* ids, const uint32_t* words, int p, uint32_t background, uint8_t* out) {
+    const uint32_t w = ids[p] != kNoTriangle ? words[p] : background;
+    out[0] = uint8_t(w), out[1] = uint8_t(w >> 8), out[2] = uint8_t(w >> 16);
+}
+
 }  // namespace wc::detail

@@ -139,4 +139,23 @@ void resolve_tile_srgb8_reference(const TileRegion& tile, const uint32_t* ids, c
     }
 }
 
+void encode_srgb8_words_reference(const float* r, const float* g, const float* b, float scale, uint32_t n,
+                                  uint32_t* out) {
+    for (uint32_t k = 0; k < n; ++k) {
+        const float rgb[3] = {r[k], g[k], b[k]};
+        uint8_t bytes[3];
+        srgb8_encode_batch(rgb, scale, bytes, 3);
+        out[k] = pack_srgb8(bytes);
+    }
+}
+
+void resolve_tile_packed_reference(const TileRegion& tile, const uint32_t* ids, const uint32_t* words,
+                                   uint32_t background, uint8_t* frame_srgb8, int frame_width) {
+    for (int ly = 0; ly < tile.height; ++ly) {
+        uint8_t* row = frame_srgb8 + (size_t(tile.y0 + ly) * size_t(frame_width) + size_t(tile.x0)) * 3;
+        for (int lx = 0; lx < tile.width; ++lx)
+            detail::resolve_pixel_packed(ids, words, tile_pixel_index(lx, ly), background, row + 3 * lx);
+    }
+}
+
 }  // namespace wc

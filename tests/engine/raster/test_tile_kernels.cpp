@@ -13,6 +13,7 @@
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -304,12 +305,18 @@ TEST_CASE("SIMD tile resolve writes the tile's rows exactly as the reference, an
     }
 }
 
-TEST_CASE("the 8-bit tile resolve gives srgb8_encode_batch's bytes on every target, and nothing else", "[kernels]") {
+namespace {
+
+// Colour planes for the 8-bit encoders (three planes of a tile, r then g then b): random values
+// in and around [0, 1], every bit pattern in [0, 1], bucket starts of the table and their
+// neighbours, the curve's steps and their neighbours, and special values; and tile ids of which
+// a quarter are empty.
+void srgb8_test_planes(std::vector<float>& rgb, std::vector<uint32_t>& ids) {
     std::mt19937 rng(23);
     std::uniform_real_distribution<float> unit(-0.1f, 1.3f);
     std::uniform_int_distribution<uint32_t> below_one(0, 0x3f800000u);  // every bit pattern in [0, 1]
-    std::vector<uint32_t> ids(wc::kTilePixels);
-    std::vector<float> rgb(3 * size_t(wc::kTilePixels));
+    ids.assign(wc::kTilePixels, 0);
+    rgb.assign(3 * size_t(wc::kTilePixels), 0.0f);
     const float specials[] = {0.0f,
                               -0.0f,
                               1.0f,
@@ -341,6 +348,14 @@ TEST_CASE("the 8-bit tile resolve gives srgb8_encode_batch's bytes on every targ
         }
     }
     for (int p = 0; p < wc::kTilePixels; ++p) ids[p] = rng() % 4 == 0 ? wc::kNoTriangle : uint32_t(rng() % 50);
+}
+
+}  // namespace
+
+TEST_CASE("the 8-bit tile resolve gives srgb8_encode_batch's bytes on every target, and nothing else", "[kernels]") {
+    std::vector<float> rgb;
+    std::vector<uint32_t> ids;
+    srgb8_test_planes(rgb, ids);
     const float* r = rgb.data();
     const float* g = r + wc::kTilePixels;
     const float* b = g + wc::kTilePixels;
@@ -375,4 +390,58 @@ TEST_CASE("the 8-bit tile resolve gives srgb8_encode_batch's bytes on every targ
                 REQUIRE(got == expected);
             });
         }
+}
+
+TEST_CASE("the packed 8-bit path gives the 8-bit tile resolve's bytes on every target, and nothing else", "[kernels]") {
+    std::vector<float> rgb;
+    std::vector<uint32_t> ids;
+    srgb8_test_planes(rgb, ids);
+    const float* r = rgb.data();
+    const float* g = r + wc::kTilePixels;
+    const float* b = g + wc::kTilePixels;
+    const float background[3] = {0.18f, 0.2f, 0.24f};
+    const int frame_width = 203, frame_height = 140;
+    const uint32_t sentinel = 0xdeadbeefu;  // not a word: its top byte is set
+    for (float scale : {1.0f, 0.73f, 2.5f}) {
+        INFO("scale " << scale);
+        // The words: each pixel's srgb8_encode_batch bytes. Counts that are not a multiple of any
+        // vector length take the masked tail; nothing past the count is written.
+        std::vector<uint32_t> words(wc::kTilePixels + 64, sentinel);
+        wc::encode_srgb8_words_reference(r, g, b, scale, wc::kTilePixels, words.data());
+        for (int p = 0; p < wc::kTilePixels; ++p) {
+            const float c[3] = {r[p], g[p], b[p]};
+            uint8_t bytes[3];
+            wc::srgb8_encode_batch(c, scale, bytes, 3);
+            REQUIRE(words[size_t(p)] == (uint32_t(bytes[0]) | uint32_t(bytes[1]) << 8 | uint32_t(bytes[2]) << 16));
+        }
+        REQUIRE(words[wc::kTilePixels] == sentinel);
+        for_each_target([&](const char*) {
+            for (uint32_t n : {uint32_t(wc::kTilePixels), 1u, 3u, 15u, 17u, 33u, 4093u}) {
+                INFO("count " << n);
+                std::vector<uint32_t> got(wc::kTilePixels + 64, sentinel);
+                wc::encode_srgb8_words_simd(r, g, b, scale, n, got.data());
+                REQUIRE(std::equal(got.begin(), got.begin() + n, words.begin()));
+                REQUIRE(std::all_of(got.begin() + n, got.end(), [&](uint32_t w) { return w == sentinel; }));
+            }
+        });
+        uint8_t back[3];
+        wc::srgb8_encode_batch(background, scale, back, 3);
+        const uint32_t background_word = wc::pack_srgb8(back);
+        for (wc::TileRegion tile : {wc::TileRegion{64, 64, 64, 64}, wc::TileRegion{192, 128, 11, 12},
+                                    wc::TileRegion{64, 0, 27, 5}, wc::TileRegion{0, 64, 3, 1}}) {
+            INFO("tile at " << tile.x0 << "," << tile.y0 << " size " << tile.width << "x" << tile.height);
+            std::vector<uint8_t> expected(size_t(frame_width) * frame_height * 3, 77);
+            wc::resolve_tile_srgb8_reference(tile, ids.data(), r, g, b, background, scale, expected.data(),
+                                             frame_width);
+            std::vector<uint8_t> packed(expected.size(), 77);
+            wc::resolve_tile_packed_reference(tile, ids.data(), words.data(), background_word, packed.data(),
+                                              frame_width);
+            REQUIRE(packed == expected);
+            for_each_target([&](const char*) {
+                std::vector<uint8_t> got(expected.size(), 77);
+                wc::resolve_tile_packed_simd(tile, ids.data(), words.data(), background_word, got.data(), frame_width);
+                REQUIRE(got == expected);
+            });
+        }
+    }
 }
