@@ -84,8 +84,13 @@ KERNELS = [
      "stage": "interpolation"},
     {"kernel": "gather_interpolate", "source": "engine/raster/tile_kernels.cpp", "function": r"GatherTriangle\(",
      "rule": "vector", "element": "shaded pixel (barycentrics + attributes)", "stage": "interpolation"},
-    {"kernel": "resolve", "source": "engine/raster/tile_kernels.cpp", "function": r"ResolveTileSrgb8\(",
-     "rule": "vector", "element": "framebuffer pixel (background blend + 8-bit sRGB encoding + interleaved store)",
+    # The 8-bit frame's output path where no rain falls on a tile (tile_kernels.h, the packed path):
+    # each batch encodes its colours to 8-bit words, the tile's resolve unpacks them into the rows.
+    {"kernel": "encode", "source": "engine/raster/tile_kernels.cpp", "function": r"EncodeSrgb8Words\(",
+     "rule": "vector", "element": "shaded pixel (8-bit sRGB encoding into a packed word)",
+     "stage": "resolve+output"},
+    {"kernel": "resolve", "source": "engine/raster/tile_kernels.cpp", "function": r"ResolveTilePacked\(",
+     "rule": "vector", "element": "framebuffer pixel (background blend + unpack + interleaved store)",
      "stage": "resolve+output"},
 ]
 
@@ -94,7 +99,7 @@ KERNELS = [
 STAGES = {
     "llvm-mca": {"raster+depth": ["raster"], "interpolation": ["gather_pack", "gather_interpolate"],
                  "mask noise": ["noise2"], "threshold noise": ["noise3"], "BRDF": ["shade"],
-                 "probe sampling": ["probe"], "resolve+output": ["resolve"],
+                 "probe sampling": ["probe"], "resolve+output": ["encode", "resolve"],
                  "shading": ["noise2", "noise3", "shade", "probe"]},
     "core_factor": {
         "vertex": "per-vertex transform and gather setup: scalar engine code, no kernel row",
@@ -334,7 +339,7 @@ def elements(kernel, c, static_per_vertex=False):
     return {"noise2": max(0, c["noise_evaluations"] - noise3), "noise3": min(noise3, c["noise_evaluations"]),
             "shade": c["shaded_pixels"], "gather_interpolate": c["shaded_pixels"], "probe": c["probe_pixels"],
             "raster": 64 * c["blocks_touched"], "gather_pack": 64 * c["blocks_touched"],
-            "resolve": c["framebuffer_bytes"] / 3}[kernel]
+            "encode": c["shaded_pixels"], "resolve": c["framebuffer_bytes"] / 3}[kernel]
 
 
 def median(v):
@@ -401,7 +406,7 @@ def validate(table, app, scene, repeats, work):
     stages, counters = measure_stages(app, scene, repeats, loads, work)
     probe_stages, probe_counters = measure_stages(app, scene, repeats, loads, work, ("--mode", "probe"))
     groups = {"raster": ("raster+depth", ["raster"]), "interpolation": ("interpolation", ["gather_pack",
-              "gather_interpolate"]), "shade": ("BRDF", ["shade"]), "resolve": ("resolve+output", ["resolve"]),
+              "gather_interpolate"]), "shade": ("BRDF", ["shade"]), "resolve": ("resolve+output", ["encode", "resolve"]),
               "probe": ("probe sampling", ["probe"])}
     rows = {}
     for build in ("sse4", "avx2"):
@@ -422,9 +427,8 @@ def validate(table, app, scene, repeats, work):
                                                 "ratio": round(measured / model, 3),
                                                 "from": f"wetcloth profile --threads 1: stage '{stage}' / "
                                                         f"{kernels[-1]} elements"}
-    # resolve+output also times the batches' writes into the tile's colour planes and (a guess
-    # from the requested run) the sRGB conversion: not the resolve kernel alone, so it is shown
-    # but neither bounds the error bar nor gets its own.
+    # resolve+output also times the batches' scatter of their words into the tile's plane: not
+    # the two kernels alone, so it is shown but neither bounds the error bar nor gets its own.
     rows["resolve"]["isolated"] = False
     validated = [row for name, row in rows.items() if name != "resolve"]
     ratios = [row[b]["ratio"] for row in validated for b in ("sse4", "avx2")]

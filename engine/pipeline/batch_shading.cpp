@@ -82,7 +82,7 @@ void Renderer::Impl::flush_batch(TileScratch& s, const TileRegion& region, Frame
     const double shade_ms = ms_since(start);
     s.shade_ms += shade_ms;
 
-    const double write_ms = write_batch(s, mat);
+    const double write_ms = write_batch(s, mat, frame.exposure);
     s.write_ms += write_ms;
     if (settings.profile) profile_batch(s, region, mat, shade_ms + write_ms, frame);
     b.count = 0;
@@ -253,21 +253,23 @@ void Renderer::Impl::probe_light(TileScratch& s, const Material& mat) {
     s.counters.texel_fetches += uint64_t(n) * (probe.env_brdf == EnvBrdfMode::SplitSum ? 12 : 8);
 }
 
-// The batch's colours into the tile's colour planes (the wetmask view: red = M > 0, green = M).
-// Returns the time taken.
-double Renderer::Impl::write_batch(TileScratch& s, const Material& mat) {
+// The batch's colours into the tile: encoded to 8-bit words on the packed path, else into the
+// colour planes (the wetmask view: red = M > 0, green = M). Returns the time taken.
+double Renderer::Impl::write_batch(TileScratch& s, const Material& mat, float exposure) {
     const auto start = Clock::now();
     const GatherBatch& b = *s.batch;
-    const TileScratch::Shade& sh = *s.shade;
+    TileScratch::Shade& sh = *s.shade;
     const uint32_t n = b.count;
-    if (settings.mode == ShadingMode::WetMask) {
+    if (settings.mode == ShadingMode::WetMask)
         for (uint32_t k = 0; k < n; ++k) {
-            const uint32_t p = b.pixel[k];
             const float m = mat.wet ? sh.mask[k] : 0.0f;
-            s.color_r[p] = m > 0.0f ? 1.0f : 0.0f;
-            s.color_g[p] = m;
-            s.color_b[p] = 0.0f;
+            sh.r[k] = m > 0.0f ? 1.0f : 0.0f;
+            sh.g[k] = m;
+            sh.b[k] = 0.0f;
         }
+    if (s.packed) {
+        tile->encode_srgb8_words(sh.r, sh.g, sh.b, exposure, n, sh.words);
+        for (uint32_t k = 0; k < n; ++k) s.words[b.pixel[k]] = sh.words[k];
     } else {
         for (uint32_t k = 0; k < n; ++k) {
             const uint32_t p = b.pixel[k];

@@ -81,6 +81,10 @@ struct TileScratch {
     // The tile's shaded colours (block-major, as ids): batches land here, and one pass per tile
     // writes them and the background into the framebuffer's rows.
     alignas(64) float color_r[kTilePixels], color_g[kTilePixels], color_b[kTilePixels];
+    // The packed 8-bit path (Renderer::Impl::packed_tile): batches land as 8-bit sRGB words
+    // instead, and the colour planes are not used.
+    alignas(64) uint32_t words[kTilePixels];
+    bool packed = false;
     std::vector<uint8_t> seen;  // per bin entry: owns at least one visible pixel (and a spare last one)
     std::unique_ptr<GatherBatch> batch = std::make_unique<GatherBatch>();
     int batch_material = -1;
@@ -90,6 +94,7 @@ struct TileScratch {
             bg[GatherBatch::kCapacity + GatherBatch::kPad], bb[GatherBatch::kCapacity + GatherBatch::kPad];
         alignas(64) float r[GatherBatch::kCapacity + GatherBatch::kPad], g[GatherBatch::kCapacity + GatherBatch::kPad],
             b[GatherBatch::kCapacity + GatherBatch::kPad], mask[GatherBatch::kCapacity + GatherBatch::kPad];
+        alignas(64) uint32_t words[GatherBatch::kCapacity];  // r, g, b encoded (the packed path)
         // br, bg, bb hold material filled_material's constant base colour up to filled_count
         // (-1: a texture wrote them).
         int filled_material = -1;
@@ -191,6 +196,10 @@ struct Renderer::Impl {
         void (*resolve_tile_srgb8)(const TileRegion& tile, const uint32_t* ids, const float* r, const float* g,
                                    const float* b, const float background[3], float scale, uint8_t* frame_srgb8,
                                    int frame_width);
+        void (*encode_srgb8_words)(const float* r, const float* g, const float* b, float scale, uint32_t n,
+                                   uint32_t* out);
+        void (*resolve_tile_packed)(const TileRegion& tile, const uint32_t* ids, const uint32_t* words,
+                                    uint32_t background, uint8_t* frame_srgb8, int frame_width);
     };
     static const TileKernels& tile_kernels(KernelPath path);  // tile_stage.cpp
 
@@ -247,6 +256,7 @@ struct Renderer::Impl {
 
     // Tile stage (tile_stage.cpp).
     void tile_stage(int tile, Frame& frame);
+    bool packed_tile(int tile_index) const;
     void raster_tile(TileScratch& s, const TileRegion& region, const SetupTriangle* const* bin, uint32_t count,
                      Frame& frame);
     void gather_tile(TileScratch& s, const TileRegion& region, const SetupTriangle* const* bin, uint32_t count,
@@ -267,7 +277,7 @@ struct Renderer::Impl {
     uint32_t mask_per_quad(TileScratch& s, const WetParams& params, const WetFrame& wf, bool filter, SplitTimer& timer);
     void mask_profiled(TileScratch& s, const WetParams& params, const WetFrame& wf, bool filter, SplitTimer& timer);
     void probe_light(TileScratch& s, const Material& mat);
-    double write_batch(TileScratch& s, const Material& mat);
+    double write_batch(TileScratch& s, const Material& mat, float exposure);
 
     // The profile's per-block charges (block_costs.cpp).
     void profile_tile_raster(TileScratch& s, const TileRegion& region, double raster_ms, Frame& frame) const;

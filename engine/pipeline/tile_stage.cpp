@@ -3,6 +3,7 @@
 // batch_shading.cpp), and the resolve of the tile's colours into the framebuffer (README
 // "Pipeline": raster, gather, resolve).
 #include "engine/pipeline/renderer_impl.h"
+#include "wetcloth/material/colour.h"
 
 #include <algorithm>
 
@@ -31,10 +32,19 @@ void Renderer::Impl::tile_stage(int tile_index, Frame& frame) {
     region.height = std::min(kTileSize, settings.height - region.y0);
     const uint32_t begin = tile_offsets[tile_index], count = tile_offsets[tile_index + 1] - begin;
     const SetupTriangle* const* bin = tile_triangles.data() + begin;  // data(): the list may be empty
+    s.packed = packed_tile(tile_index);
     raster_tile(s, region, bin, count, frame);
     gather_tile(s, region, bin, count, frame);
     if (!rain_tile_list.empty()) rain_tile(s, tile_index, region, frame);
     resolve_tile(s, region, frame);
+}
+
+// Whether the tile takes the packed 8-bit path (tile_kernels.h): an 8-bit output and nothing
+// blended over the shaded colours afterwards (no streak over the tile). Otherwise the batches
+// write float planes, the rain blends over them, and the resolve encodes.
+bool Renderer::Impl::packed_tile(int tile_index) const {
+    if (settings.output != FrameOutput::Srgb8) return false;
+    return rain_tile_list.empty() || rain_tile_offsets[size_t(tile_index) + 1] == rain_tile_offsets[size_t(tile_index)];
 }
 
 // The tile's streaks over its shaded colours, after the opaque pass: depth-tested, not written.
@@ -137,7 +147,12 @@ void Renderer::Impl::gather_visible(TileScratch& s, const TileRegion& region, co
 void Renderer::Impl::resolve_tile(TileScratch& s, const TileRegion& region, Frame& frame) {
     const auto start = Clock::now();
     const float background[3] = {lighting.ambient_radiance.r, lighting.ambient_radiance.g, lighting.ambient_radiance.b};
-    if (settings.output == FrameOutput::Srgb8) {
+    if (s.packed) {
+        uint8_t bytes[3];
+        srgb8_encode_batch(background, frame.exposure, bytes, 3);
+        tile->resolve_tile_packed(region, s.ids, s.words, pack_srgb8(bytes), frame.srgb8.data(), settings.width);
+        s.counters.framebuffer_bytes += uint64_t(region.width) * region.height * 3;
+    } else if (settings.output == FrameOutput::Srgb8) {
         tile->resolve_tile_srgb8(region, s.ids, s.color_r, s.color_g, s.color_b, background, frame.exposure,
                                  frame.srgb8.data(), settings.width);
         s.counters.framebuffer_bytes += uint64_t(region.width) * region.height * 3;
@@ -152,11 +167,12 @@ void Renderer::Impl::resolve_tile(TileScratch& s, const TileRegion& region, Fram
 }
 
 const Renderer::Impl::TileKernels& Renderer::Impl::tile_kernels(KernelPath path) {
-    static const TileKernels simd{raster_triangles_simd, gather_triangle_simd_target, resolve_tile_simd,
-                                  resolve_tile_srgb8_simd};
-    static const TileKernels reference{raster_triangles_reference,
-                                       [] { return GatherTriangleFn(gather_triangle_reference); },
-                                       resolve_tile_reference, resolve_tile_srgb8_reference};
+    static const TileKernels simd{raster_triangles_simd,   gather_triangle_simd_target, resolve_tile_simd,
+                                  resolve_tile_srgb8_simd, encode_srgb8_words_simd,     resolve_tile_packed_simd};
+    static const TileKernels reference{
+        raster_triangles_reference,   [] { return GatherTriangleFn(gather_triangle_reference); },
+        resolve_tile_reference,       resolve_tile_srgb8_reference,
+        encode_srgb8_words_reference, resolve_tile_packed_reference};
     return path == KernelPath::Simd ? simd : reference;
 }
 

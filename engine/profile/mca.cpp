@@ -123,7 +123,9 @@ double mca_elements(const std::string& kernel, const FrameCounters& c, bool stat
     if (kernel == "shade" || kernel == "gather_interpolate") return double(c.shaded_pixels);
     if (kernel == "probe") return double(c.probe_pixels);
     if (kernel == "raster" || kernel == "gather_pack") return block_pixels;
-    // The profile's frame ends in its 8-bit image (3 bytes a pixel): the kernel is ResolveTileSrgb8.
+    // The profile's frame ends in its 8-bit image (3 bytes a pixel) by the packed path: each shaded
+    // pixel encoded once (EncodeSrgb8Words), each framebuffer pixel resolved (ResolveTilePacked).
+    if (kernel == "encode") return double(c.shaded_pixels);
     if (kernel == "resolve") return double(c.framebuffer_bytes) / 3.0;
     return -1.0;
 }

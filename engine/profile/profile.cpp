@@ -74,7 +74,7 @@ std::vector<StageCost> frame_stages(const Frame& frame, const RainStats* rain) {
     }
     double resolve = t.write_thread_ms * scale;
     if (thread_sum <= 0.0) resolve += t.tiles_ms;  // nothing timed inside the tiles: background fill only
-    s.push_back({"resolve+output", "tiles' resolve, encoding 8-bit sRGB", resolve});
+    s.push_back({"resolve+output", "batches' 8-bit sRGB encoding, tiles' resolve", resolve});
     const double other = t.total_ms - (t.vertex_ms + t.setup_bin_ms + t.merge_ms + t.tiles_ms + rain_generate_ms);
     s.push_back({"other", "frame set-up, counter sums (total_ms - timed stages), one thread", other, other});
     return s;

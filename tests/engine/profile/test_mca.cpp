@@ -66,7 +66,7 @@ TEST_CASE("mca: the checked-in table parses and covers every stage the profile c
         wc::McaCosts c;
         REQUIRE(wc::load_mca_costs(table_path(), core, 128, c));
         CHECK(c.build == "neon");
-        CHECK(c.kernels.size() == 8);
+        CHECK(c.kernels.size() == 9);
         for (const wc::McaKernelCost& k : c.kernels) {
             CHECK(k.cycles_per_element > 0.0);
             CHECK(k.host_ratio > 0.0);  // every kernel was validated on the host
@@ -166,10 +166,12 @@ TEST_CASE("mca: a stage's device cycles are the table's cycles per element x the
           Approx((128000 * kernel(t, "gather_pack").cycles_per_element +
                   40000 * kernel(t, "gather_interpolate").cycles_per_element) /
                  pixels));
-    // Resolve: one per framebuffer pixel, plus the one-thread part this run gives it (0.4 ms) by the factor model
-    // on every device core.
+    // Resolve: the 8-bit encoding per shaded pixel and the resolve per framebuffer pixel, plus the one-thread part
+    // this run gives it (0.4 ms) by the factor model on every device core.
     const double srgb = 0.4 * 4 * 1e6 * 3.6 * 3.0 / pixels;
-    CHECK(stage("resolve+output").device_cycles_per_pixel == Approx(kernel(t, "resolve").cycles_per_element + srgb));
+    CHECK(stage("resolve+output").device_cycles_per_pixel ==
+          Approx(40000 * kernel(t, "encode").cycles_per_element / pixels + kernel(t, "resolve").cycles_per_element +
+                 srgb));
     CHECK(stage("resolve+output").source == "llvm-mca + core_factor");
     // A stage without a kernel row: the factor model, as the fallback device has it.
     CHECK(stage("vertex").device_cycles_per_pixel == Approx(0.2 * 2 * 1e6 * 3.6 * 3.0 / pixels));
@@ -183,7 +185,7 @@ TEST_CASE("mca: a stage's device cycles are the table's cycles per element x the
     const std::pair<const char*, double> counts[] = {{"noise2", 60000},       {"noise3", 60000},
                                                      {"shade", 40000},        {"raster", 128000},
                                                      {"gather_pack", 128000}, {"gather_interpolate", 40000},
-                                                     {"resolve", 57600}};
+                                                     {"encode", 40000},       {"resolve", 57600}};
     double low = v.cycles_per_pixel, high = v.cycles_per_pixel;
     for (const auto& [name, n] : counts) {
         const wc::McaKernelCost& k = kernel(t, name);
