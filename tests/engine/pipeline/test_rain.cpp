@@ -15,6 +15,7 @@
 
 #include <glm/gtc/matrix_transform.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <random>
@@ -433,4 +434,37 @@ TEST_CASE("rain: a scene without extras.rain draws no rain", "[rain][bench]") {
     REQUIRE(!r.rain.enabled);
     REQUIRE(r.rain.generated == 0);
     REQUIRE(r.rain.pixels == 0);
+}
+
+TEST_CASE("rain: an 8-bit frame with streaks over some tiles only is the linear frame's bytes", "[rain][srgb8]") {
+    // Light rain: the tiles with streaks keep the float planes and the 8-bit resolve, the others
+    // take the packed path (tile_kernels.h); the frame must not show where one meets the other.
+    // At this density 11 of the 28 tiles hold streaks (10 drawn, 2 tiles visibly changed).
+    wc::Scene scene = wc::make_default_scene(48);
+    scene.rain = heavy_rain(0.005);
+    const int w = 421, h = 237;
+    const Rendered linear = render_rain(scene, w, h, 1);
+    wc::Scene dry = scene;
+    dry.rain.enabled = false;
+    const Rendered plain = render_rain(dry, w, h, 1);
+    // Tiles the rain changed, and tiles it did not (no streak there, or none visible).
+    int changed = 0, unchanged = 0;
+    for (int ty = 0; ty * 64 < h; ++ty)
+        for (int tx = 0; tx * 64 < w; ++tx) {
+            bool same = true;
+            for (int y = ty * 64; y < std::min(h, ty * 64 + 64); ++y) {
+                const size_t row = (size_t(y) * w + size_t(tx) * 64) * 3;
+                const size_t n = size_t(std::min(w - tx * 64, 64)) * 3;
+                same = same && std::memcmp(&linear.frame.rgb[row], &plain.frame.rgb[row], n * sizeof(float)) == 0;
+            }
+            (same ? unchanged : changed) += 1;
+        }
+    REQUIRE(changed > 0);
+    REQUIRE(unchanged > 0);
+    const std::vector<unsigned char> expected = wc::frame_to_srgb8(linear.frame);
+    for (int threads : {1, 2, 7}) {
+        INFO(threads << " threads");
+        const Rendered eight = render_rain(scene, w, h, threads, 1.5, wc::FrameOutput::Srgb8);
+        REQUIRE(eight.frame.srgb8 == expected);
+    }
 }
