@@ -190,6 +190,7 @@ struct Renderer::Impl {
     struct TileKernels {
         void (*raster_triangles)(const SetupTriangle* const* tris, uint32_t count, const TileRegion& tile, float* depth,
                                  uint32_t* ids, RasterCounts& counts);
+        void (*mark_visible)(const uint32_t* ids, uint32_t count, uint8_t* seen);
         GatherTriangleFn (*gather_triangle)();  // the per-triangle gather
         void (*resolve_tile)(const TileRegion& tile, const uint32_t* ids, const float* r, const float* g,
                              const float* b, const float background[3], float* frame_rgb, int frame_width);

@@ -82,10 +82,9 @@ void Renderer::Impl::raster_tile(TileScratch& s, const TileRegion& region, const
     s.counters.tiles_touched += count > 0;
     s.counters.blocks_touched += rc.blocks;
     s.counters.covered_pixels += rc.covered;
-    // One store a pixel, no branch: empty pixels (kNoTriangle) mark the spare last entry.
+    // The bin entries that own a visible pixel; empty pixels mark the spare last entry.
     s.seen.assign(size_t(count) + 1, 0);
-    uint8_t* seen = s.seen.data();
-    for (int p = 0; p < kTilePixels; ++p) seen[std::min(s.ids[p], count)] = 1;
+    tile->mark_visible(s.ids, count, s.seen.data());
     const double raster_ms = ms_since(start);
     s.raster_ms += raster_ms;
     if (settings.profile) profile_tile_raster(s, region, raster_ms, frame);
@@ -167,12 +166,16 @@ void Renderer::Impl::resolve_tile(TileScratch& s, const TileRegion& region, Fram
 }
 
 const Renderer::Impl::TileKernels& Renderer::Impl::tile_kernels(KernelPath path) {
-    static const TileKernels simd{raster_triangles_simd,   gather_triangle_simd_target, resolve_tile_simd,
-                                  resolve_tile_srgb8_simd, encode_srgb8_words_simd,     resolve_tile_packed_simd};
-    static const TileKernels reference{
-        raster_triangles_reference,   [] { return GatherTriangleFn(gather_triangle_reference); },
-        resolve_tile_reference,       resolve_tile_srgb8_reference,
-        encode_srgb8_words_reference, resolve_tile_packed_reference};
+    static const TileKernels simd{raster_triangles_simd,   mark_visible_simd,       gather_triangle_simd_target,
+                                  resolve_tile_simd,       resolve_tile_srgb8_simd, encode_srgb8_words_simd,
+                                  resolve_tile_packed_simd};
+    static const TileKernels reference{raster_triangles_reference,
+                                       mark_visible_reference,
+                                       [] { return GatherTriangleFn(gather_triangle_reference); },
+                                       resolve_tile_reference,
+                                       resolve_tile_srgb8_reference,
+                                       encode_srgb8_words_reference,
+                                       resolve_tile_packed_reference};
     return path == KernelPath::Simd ? simd : reference;
 }
 

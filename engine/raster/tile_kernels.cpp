@@ -521,6 +521,27 @@ void ResolveTileSrgb8(const TileRegion& tile, const uint32_t* ids, const float* 
     }
 }
 
+// MarkVisible's reference loop over a vector of pixels whose ids are not all one.
+HWY_INLINE void MarkEach(const uint32_t* ids, size_t n, uint32_t count, uint8_t* seen) {
+    for (size_t i = 0; i < n; ++i) seen[std::min(ids[i], count)] = 1;
+}
+
+// One test a vector: where all its pixels hold one id (a large triangle, or nothing drawn: most
+// of a frame's vectors) one store marks it, else each pixel stores as the reference does.
+void MarkVisible(const uint32_t* ids, uint32_t count, uint8_t* seen) {
+    const hn::ScalableTag<uint32_t> du;
+    const size_t N = hn::Lanes(du);
+    size_t p = 0;
+    for (; p + N <= size_t(kTilePixels); p += N) {
+        const uint32_t first = ids[p];
+        if (hn::AllTrue(du, hn::Eq(hn::LoadU(du, ids + p), hn::Set(du, first))))
+            seen[std::min(first, count)] = 1;
+        else
+            MarkEach(ids + p, N, count, seen);
+    }
+    MarkEach(ids + p, size_t(kTilePixels) - p, count, seen);
+}
+
 // A batch's colours x scale as packed 8-bit sRGB words (EncodeSrgb8 per channel), a whole
 // vector at a time and the tail under a mask: nothing past n is read or written.
 void EncodeSrgb8Words(const float* r, const float* g, const float* b, float scale, uint32_t n, uint32_t* out) {
@@ -591,6 +612,11 @@ HWY_EXPORT(GatherTriangle);
 HWY_EXPORT(ResolveTile);
 HWY_EXPORT(ResolveTileSrgb8);
 HWY_EXPORT(EncodeSrgb8Words);
+HWY_EXPORT(MarkVisible);
+
+void mark_visible_simd(const uint32_t* ids, uint32_t count, uint8_t* seen) {
+    HWY_DYNAMIC_DISPATCH(MarkVisible)(ids, count, seen);
+}
 HWY_EXPORT(ResolveTilePacked);
 
 void encode_srgb8_words_simd(const float* r, const float* g, const float* b, float scale, uint32_t n, uint32_t* out) {

@@ -44,6 +44,12 @@ void raster_triangle_reference(const SetupTriangle& tri, uint32_t id, const Tile
 void raster_triangles_simd(const SetupTriangle* const* tris, uint32_t count, const TileRegion& tile, float* depth,
                            uint32_t* ids, RasterCounts& counts);
 
+// Marks the bin entries that own a visible pixel of the tile: seen[ids[p]] = 1 for every pixel,
+// and seen[count] (a spare last entry) for the pixels no triangle drew (kNoTriangle). seen holds
+// count + 1 entries, cleared by the caller.
+void mark_visible_reference(const uint32_t* ids, uint32_t count, uint8_t* seen);
+void mark_visible_simd(const uint32_t* ids, uint32_t count, uint8_t* seen);
+
 // What the gather interpolates of one vertex, packed in one 48-byte record of the frame's
 // vertex array (written by the vertex stage) rather than read from four arrays.
 struct alignas(16) GatherVertex {

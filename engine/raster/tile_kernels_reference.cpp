@@ -158,4 +158,8 @@ void resolve_tile_packed_reference(const TileRegion& tile, const uint32_t* ids, 
     }
 }
 
+void mark_visible_reference(const uint32_t* ids, uint32_t count, uint8_t* seen) {
+    for (int p = 0; p < kTilePixels; ++p) seen[std::min(ids[p], count)] = 1;
+}
+
 }  // namespace wc

@@ -445,3 +445,33 @@ TEST_CASE("the packed 8-bit path gives the 8-bit tile resolve's bytes on every t
         }
     }
 }
+
+TEST_CASE("the visible-entry marks are the reference's on every target: exactly the ids the tile holds",
+          "[kernels]") {
+    std::mt19937 rng(31);
+    const uint32_t count = 300;
+    for (int plane = 0; plane < 40; ++plane) {
+        // Runs of one id (long ones, as a large triangle draws, and single pixels), empty runs, and
+        // two whole-tile planes: one triangle everywhere, nothing drawn.
+        std::vector<uint32_t> ids(wc::kTilePixels);
+        const uint32_t longest = plane % 3 == 0 ? 2 : plane % 3 == 1 ? 40 : 900;
+        for (size_t p = 0; p < ids.size();) {
+            const uint32_t id = rng() % 5 == 0 ? wc::kNoTriangle : uint32_t(rng() % count);
+            for (uint32_t n = 1 + rng() % longest; n > 0 && p < ids.size(); --n) ids[p++] = id;
+        }
+        if (plane == 38) std::fill(ids.begin(), ids.end(), 17u);
+        if (plane == 39) std::fill(ids.begin(), ids.end(), wc::kNoTriangle);
+        INFO("plane " << plane);
+        std::vector<uint8_t> expected(count + 1, 0);
+        wc::mark_visible_reference(ids.data(), count, expected.data());
+        for (uint32_t k = 0; k <= count; ++k) {
+            const uint32_t id = k == count ? wc::kNoTriangle : k;
+            REQUIRE(expected[k] == (std::find(ids.begin(), ids.end(), id) != ids.end() ? 1 : 0));
+        }
+        for_each_target([&](const char*) {
+            std::vector<uint8_t> got(count + 1, 0);
+            wc::mark_visible_simd(ids.data(), count, got.data());
+            REQUIRE(got == expected);
+        });
+    }
+}
