@@ -446,8 +446,7 @@ TEST_CASE("the packed 8-bit path gives the 8-bit tile resolve's bytes on every t
     }
 }
 
-TEST_CASE("the visible-entry marks are the reference's on every target: exactly the ids the tile holds",
-          "[kernels]") {
+TEST_CASE("the visible-entry marks are the reference's on every target: exactly the ids the tile holds", "[kernels]") {
     std::mt19937 rng(31);
     const uint32_t count = 300;
     for (int plane = 0; plane < 40; ++plane) {
