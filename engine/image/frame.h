@@ -64,6 +64,9 @@ struct FrameTimings {
     double vertex_ms = 0, setup_bin_ms = 0, merge_ms = 0, tiles_ms = 0, total_ms = 0;
     double merge_serial_ms = 0;  // the part of merge_ms on one thread (the prefix over tiles and chunks)
     double raster_thread_ms = 0, gather_thread_ms = 0, shade_thread_ms = 0, write_thread_ms = 0;
+    // Profiled frames: the tile stage's thread time in the profile's own per-block charges
+    // (block_costs.cpp), which no stage above includes and an unprofiled frame does not spend.
+    double profile_thread_ms = 0;
 };
 
 // Per-frame cost profile (RenderSettings::profile). Blocks are the rasterizer's 8x8 blocks in

@@ -84,7 +84,7 @@ void Renderer::Impl::flush_batch(TileScratch& s, const TileRegion& region, Frame
 
     const double write_ms = write_batch(s, mat, frame.exposure);
     s.write_ms += write_ms;
-    if (settings.profile) profile_batch(s, region, mat, shade_ms + write_ms, frame);
+    if (settings.profile) charge_blocks(s, [&] { profile_batch(s, region, mat, shade_ms + write_ms, frame); });
     b.count = 0;
 }
 

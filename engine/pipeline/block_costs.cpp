@@ -42,36 +42,47 @@ void Renderer::Impl::profile_tile_raster(TileScratch& s, const TileRegion& regio
 void Renderer::Impl::profile_tile_gather(TileScratch& s, const TileRegion& region, double gather_ms,
                                          Frame& frame) const {
     // The tile's gather time spread over its visible pixels, and its helper lanes per block.
-    uint32_t visible = 0;
-    for (int p = 0; p < kTilePixels; ++p) visible += s.ids[p] != kNoTriangle;
+    uint32_t owned[kBlocksPerTile * kBlocksPerTile] = {}, visible = 0;
+    for (int b = 0; b < kBlocksPerTile * kBlocksPerTile; ++b) {
+        for (int p = 0; p < 64; ++p) owned[b] += s.ids[b * 64 + p] != kNoTriangle;
+        visible += owned[b];
+    }
     const float ns = visible ? float(gather_ms * 1e6 / visible) : 0.0f;
     for (int b = 0; b < kBlocksPerTile * kBlocksPerTile; ++b) {
         const int bx = b % kBlocksPerTile, by = b / kBlocksPerTile;
         if (!block_in_tile(region, bx, by)) continue;
-        uint32_t owned = 0;
-        for (int p = 0; p < 64; ++p) owned += s.ids[b * 64 + p] != kNoTriangle;
         BlockCost& cost = block_cost(frame, region, bx, by);
         cost.helper += s.block_helpers[b];
-        cost.time_ns += ns * float(owned);
+        cost.time_ns += ns * float(owned[b]);
     }
     if (visible == 0) spread_over_tile(region, gather_ms, frame);
 }
 
 void Renderer::Impl::profile_batch(TileScratch& s, const TileRegion& region, const Material& mat, double ms,
                                    Frame& frame) const {
-    // The batch's shading and writing time, split evenly over its pixels.
+    // The batch's shading and writing time, split evenly over its pixels: one charge per run of
+    // pixels in one block (a triangle's pixels are gathered block by block).
     const GatherBatch& b = *s.batch;
     const float* mask = s.shade->mask;
     const uint32_t n = b.count;
     const float ns = float(ms * 1e6 / double(n));
+    uint32_t block = b.pixel[0] >> 6, shaded = 0, wet = 0;
+    const auto charge = [&] {
+        BlockCost& cost = block_cost(frame, region, int(block) % kBlocksPerTile, int(block) / kBlocksPerTile);
+        cost.time_ns += ns * float(shaded);
+        cost.shaded += shaded;
+        cost.wet += wet;
+    };
     for (uint32_t k = 0; k < n; ++k) {
-        const uint32_t p = b.pixel[k];
-        const int block = int(p >> 6);
-        BlockCost& cost = block_cost(frame, region, block % kBlocksPerTile, block / kBlocksPerTile);
-        cost.time_ns += ns;
-        ++cost.shaded;
-        cost.wet += mat.wet && mask[k] > 0.0f;
+        const uint32_t pixel_block = b.pixel[k] >> 6;
+        if (pixel_block != block) {
+            charge();
+            block = pixel_block, shaded = 0, wet = 0;
+        }
+        ++shaded;
+        wet += mat.wet && mask[k] > 0.0f;
     }
+    charge();
 }
 
 void Renderer::Impl::spread_over_tile(const TileRegion& region, double ms, Frame& frame) const {

@@ -129,7 +129,7 @@ void Renderer::Impl::begin_frame(Frame& frame) {
     for (TileScratch& s : scratch) {
         s.counters = FrameCounters{};
         s.shade->filled_material = -1;  // the scene's materials may have changed between frames
-        s.raster_ms = s.gather_ms = s.shade_ms = s.write_ms = s.rain_ms = 0;
+        s.raster_ms = s.gather_ms = s.shade_ms = s.write_ms = s.rain_ms = s.profile_ms = 0;
         s.rain = RainTileCounts{};
         s.texture_ms = s.mask_noise_ms = s.threshold_noise_ms = s.brdf_ms = s.probe_ms = 0;
     }
@@ -220,6 +220,7 @@ void Renderer::Impl::sum_frame(Frame& frame) {
         tm.gather_thread_ms += s.gather_ms;
         tm.shade_thread_ms += s.shade_ms;
         tm.write_thread_ms += s.write_ms;
+        tm.profile_thread_ms += s.profile_ms;
         rain_stats.pixels += s.rain.pixels;
         rain_stats.blend_thread_ms += s.rain_ms;
         prof.texture_ms += s.texture_ms;

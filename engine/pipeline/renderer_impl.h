@@ -126,6 +126,7 @@ struct TileScratch {
     FrameCounters counters;
     RainTileCounts rain;
     double raster_ms = 0, gather_ms = 0, shade_ms = 0, write_ms = 0, rain_ms = 0;
+    double profile_ms = 0;  // the profile's own per-block charges (FrameTimings::profile_thread_ms)
     double texture_ms = 0, mask_noise_ms = 0, threshold_noise_ms = 0, brdf_ms = 0, probe_ms = 0;
 };
 
@@ -285,6 +286,13 @@ struct Renderer::Impl {
     void profile_tile_gather(TileScratch& s, const TileRegion& region, double gather_ms, Frame& frame) const;
     void profile_batch(TileScratch& s, const TileRegion& region, const Material& mat, double ms, Frame& frame) const;
     void spread_over_tile(const TileRegion& region, double ms, Frame& frame) const;
+    // Runs one of the profile's per-block charges, its time kept apart from every stage's.
+    template <class Charge>
+    void charge_blocks(TileScratch& s, Charge&& charge) const {
+        const auto start = pipeline_detail::Clock::now();
+        charge();
+        s.profile_ms += pipeline_detail::ms_since(start);
+    }
 
     // The probe a pixel of this instance samples: probe mode, a wet material (dry materials
     // keep the analytic ambient: README "Reflection probes"), an assigned probe. Else -1.

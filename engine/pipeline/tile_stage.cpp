@@ -61,7 +61,7 @@ void Renderer::Impl::rain_tile(TileScratch& s, int tile_index, const TileRegion&
           s.color_r, s.color_g, s.color_b, s.rain);
     const double ms = ms_since(start);
     s.rain_ms += ms;
-    if (settings.profile) spread_over_tile(region, ms, frame);
+    if (settings.profile) charge_blocks(s, [&] { spread_over_tile(region, ms, frame); });
 }
 
 // Visibility: depth (far plane) and triangle ids, then every binned triangle; marks the bin
@@ -87,7 +87,7 @@ void Renderer::Impl::raster_tile(TileScratch& s, const TileRegion& region, const
     tile->mark_visible(s.ids, count, s.seen.data());
     const double raster_ms = ms_since(start);
     s.raster_ms += raster_ms;
-    if (settings.profile) profile_tile_raster(s, region, raster_ms, frame);
+    if (settings.profile) charge_blocks(s, [&] { profile_tile_raster(s, region, raster_ms, frame); });
 }
 
 // Gathers the visible pixels of each triangle that owns some, batched per material (and probe).
@@ -99,17 +99,17 @@ void Renderer::Impl::gather_tile(TileScratch& s, const TileRegion& region, const
         gc.block_helpers = s.block_helpers;
     }
     const auto start = Clock::now();
-    const double flushed_before = s.shade_ms + s.write_ms;
+    const double flushed_before = s.shade_ms + s.write_ms + s.profile_ms;
     s.batch->count = 0;
     s.batch_material = -1;
     s.batch_probe = -1;
     gather_visible(s, region, bin, count, tile->gather_triangle(), gc, frame);
     flush_batch(s, region, frame);
-    // Flushes inside the loop are shading and writing time, timed there.
-    const double gather_ms = ms_since(start) - (s.shade_ms + s.write_ms - flushed_before);
+    // Flushes inside the loop are shading and writing time (and, profiled, block charges), timed there.
+    const double gather_ms = ms_since(start) - (s.shade_ms + s.write_ms + s.profile_ms - flushed_before);
     s.gather_ms += gather_ms;
     s.counters.helper_pixels += gc.helpers;
-    if (settings.profile) profile_tile_gather(s, region, gather_ms, frame);
+    if (settings.profile) charge_blocks(s, [&] { profile_tile_gather(s, region, gather_ms, frame); });
 }
 
 // The gather loop over a tile's bin list with one gather kernel (TileKernels::gather_triangle):
@@ -162,7 +162,7 @@ void Renderer::Impl::resolve_tile(TileScratch& s, const TileRegion& region, Fram
     }
     const double resolve_ms = ms_since(start);
     s.write_ms += resolve_ms;
-    if (settings.profile) spread_over_tile(region, resolve_ms, frame);
+    if (settings.profile) charge_blocks(s, [&] { spread_over_tile(region, resolve_ms, frame); });
 }
 
 const Renderer::Impl::TileKernels& Renderer::Impl::tile_kernels(KernelPath path) {

@@ -95,6 +95,7 @@ DeviceVerdict judge_device(const DeviceProfile& device, const ProfileResult& run
     const std::vector<double>& kernels = mca.stage;
     for (size_t i = 0; i < run.stages.size(); ++i) {
         const StageCost& s = run.stages[i];
+        if (s.name == kProfilingStage) continue;  // the profiler's work, not the frame's
         StageBudget b{s.name, 0.0, 0.0, cycles_px(s.wall_ms, s.serial_ms), kernels[i], "core_factor"};
         b.device_cycles_per_pixel = b.factor_cycles_per_pixel;
         if (kernels[i] > 0.0) {

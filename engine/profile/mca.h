@@ -41,7 +41,8 @@ bool load_mca_costs(const std::string& table_path, const std::string& core, int 
 
 // The stages the table names: those its kernels charge ("llvm-mca") and those it leaves to
 // core_factor (front end, texture, one-thread parts), section first: "llvm-mca: BRDF",
-// "core_factor: vertex". Every stage of frame_stages should be among them.
+// "core_factor: vertex". Every stage of frame_stages should be among them (but kProfilingStage,
+// which no device is charged).
 std::vector<std::string> mca_table_stages(const std::string& table_path);
 
 // Elements of a kernel in a frame, from the frame's counters (what perf/mca.py's "element"

@@ -28,8 +28,8 @@ std::vector<StageCost> frame_stages(const Frame& frame, const RainStats* rain) {
     const bool rained = rain && rain->enabled;
     const double rain_thread_ms = rained ? rain->blend_thread_ms : 0.0;
     const double rain_generate_ms = rained ? rain->generate_ms : 0.0;
-    const double thread_sum =
-        t.raster_thread_ms + t.gather_thread_ms + t.shade_thread_ms + t.write_thread_ms + rain_thread_ms;
+    const double thread_sum = t.raster_thread_ms + t.gather_thread_ms + t.shade_thread_ms + t.write_thread_ms +
+                              rain_thread_ms + t.profile_thread_ms;
     // Thread-ms of the tile stage -> its wall time.
     const double scale = thread_sum > 0.0 ? t.tiles_ms / thread_sum : 0.0;
     std::vector<StageCost> s;
@@ -75,6 +75,9 @@ std::vector<StageCost> frame_stages(const Frame& frame, const RainStats* rain) {
     double resolve = t.write_thread_ms * scale;
     if (thread_sum <= 0.0) resolve += t.tiles_ms;  // nothing timed inside the tiles: background fill only
     s.push_back({"resolve+output", "batches' 8-bit sRGB encoding, tiles' resolve", resolve});
+    if (t.profile_thread_ms > 0.0)
+        s.push_back({kProfilingStage, "tiles; the profile's own per-block charges: no renderer work, no device's cost",
+                     t.profile_thread_ms * scale});
     const double other = t.total_ms - (t.vertex_ms + t.setup_bin_ms + t.merge_ms + t.tiles_ms + rain_generate_ms);
     s.push_back({"other", "frame set-up, counter sums (total_ms - timed stages), one thread", other, other});
     return s;

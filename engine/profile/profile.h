@@ -25,11 +25,16 @@ struct StageCost {
     double serial_ms = 0.0;  // the part of wall_ms that runs on one thread (the others idle)
 };
 
+// The row of a profiled frame's own bookkeeping (the per-block charges of FrameProfile): shown
+// with the stages so that they add up to the frame, charged to no device (budget.cpp).
+inline constexpr const char* kProfilingStage = "profiling";
+
 // The stages of one profiled frame, in frame wall time. An 8-bit frame is encoded inside the
 // tiles' resolve, so "resolve+output" holds it. The last stage, "other", is total_ms minus the
 // timed front-end and tile stages (frame set-up, counter sums), so the stages add up to total_ms
 // exactly. With `rain` enabled, a stage "rain": the streaks' generation (parallel) and binning,
-// and their blending in the tiles (whose thread time joins the tile stage's sum).
+// and their blending in the tiles (whose thread time joins the tile stage's sum). A profiled
+// frame's per-block charges are the stage kProfilingStage, before "other".
 std::vector<StageCost> frame_stages(const Frame& frame, const RainStats* rain = nullptr);
 
 // The ways a profile can be told to render.

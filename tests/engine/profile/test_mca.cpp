@@ -95,9 +95,15 @@ TEST_CASE("mca: the checked-in table parses and covers every stage the profile c
     split.profile.brdf_ms = 1.0;
     split.timings.shade_thread_ms = 5.0;  // a large rest: the "shading rest" row too
     split.timings.tiles_ms = 1.0;
+    split.timings.profile_thread_ms = 0.5;  // the profiling row, which no device is charged
     wc::Frame unsplit;
+    bool profiling = false;
     for (const wc::Frame* f : {&split, &unsplit})
-        for (const wc::StageCost& s : wc::frame_stages(*f)) CHECK(covers(s.name));
+        for (const wc::StageCost& s : wc::frame_stages(*f)) {
+            profiling |= s.name == wc::kProfilingStage;
+            CHECK((s.name == wc::kProfilingStage || covers(s.name)));
+        }
+    CHECK(profiling);
     wc::McaCosts a53;
     REQUIRE(wc::load_mca_costs(table_path(), "cortex-a53", 128, a53));
     for (const wc::McaKernelCost& k : a53.kernels)

@@ -183,6 +183,10 @@ TEST_CASE("profile: the stage times add up to the frame", "[profile]") {
     CHECK(sum == Approx(f.timings.total_ms).epsilon(1e-9));
     CHECK(one.front().name == "vertex");
     CHECK(one.back().name == "other");
+    // The per-block charges are timed apart from every stage: their own row, just before "other".
+    REQUIRE(one.size() >= 2);
+    CHECK(one[one.size() - 2].name == wc::kProfilingStage);
+    CHECK(f.timings.profile_thread_ms > 0.0);
 
     wc::ProfileRequest request;
     request.settings.width = 320;
@@ -266,6 +270,13 @@ TEST_CASE("profile: the device verdict converts host time to device cycles", "[p
     CHECK(serial.stages[0].device_cycles_per_pixel == Approx(2.0 * v.stages[0].device_cycles_per_pixel));
     CHECK(serial.cycles_per_pixel == Approx(234.375 * 1.1));
     run.stages[0].serial_ms = 0.0;
+    // The profile's own bookkeeping is shown with the stages but charged to no device.
+    run.stages.insert(run.stages.end() - 1, wc::StageCost{wc::kProfilingStage, "", 4.0});
+    const wc::DeviceVerdict booked = wc::judge_device(d, run, 3.6, 2);
+    CHECK(booked.cycles_per_pixel == Approx(234.375));
+    REQUIRE(booked.stages.size() == 4);
+    for (const wc::StageBudget& b : booked.stages) CHECK(b.name != wc::kProfilingStage);
+    run.stages.erase(run.stages.end() - 2);
     run.frame_ms = 5.0;
     for (wc::StageCost& s : run.stages) s.wall_ms *= 0.5;
     CHECK(wc::judge_device(d, run, 3.6, 4).fits);
