@@ -307,76 +307,80 @@ TEST_CASE("SIMD tile resolve writes the tile's rows exactly as the reference, an
 
 namespace {
 
-// Colour planes for the 8-bit encoders (three planes of a tile, r then g then b): random values
-// in and around [0, 1], every bit pattern in [0, 1], bucket starts of the table and their
-// neighbours, the curve's steps and their neighbours, and special values; and tile ids of which
-// a quarter are empty.
-void srgb8_test_planes(std::vector<float>& rgb, std::vector<uint32_t>& ids) {
-    std::mt19937 rng(23);
-    std::uniform_real_distribution<float> unit(-0.1f, 1.3f);
-    std::uniform_int_distribution<uint32_t> below_one(0, 0x3f800000u);  // every bit pattern in [0, 1]
-    ids.assign(wc::kTilePixels, 0);
-    rgb.assign(3 * size_t(wc::kTilePixels), 0.0f);
-    const float specials[] = {0.0f,
-                              -0.0f,
-                              1.0f,
-                              -1.0f,
-                              0.0031308f,
-                              1e-38f,
-                              1e-45f,
-                              0.99999994f,
-                              1.0000001f,
-                              std::numeric_limits<float>::infinity(),
-                              -std::numeric_limits<float>::infinity(),
-                              std::numeric_limits<float>::quiet_NaN()};
-    const std::vector<uint32_t> steps = wc::test::srgb8_steps();  // the curve's 255 steps
-    for (size_t i = 0; i < rgb.size(); ++i) {
-        const uint32_t pick = rng() % 5;
-        if (pick == 0) {
-            rgb[i] = unit(rng);
-        } else if (pick == 1) {
-            const uint32_t bits = below_one(rng);
-            std::memcpy(&rgb[i], &bits, sizeof bits);
-        } else if (pick == 2) {  // next to a bucket's start: where the table's words change
-            const uint32_t bits = (below_one(rng) & ~uint32_t((1u << wc::kSrgb8BucketShift) - 1)) + (rng() % 3) - 1;
-            std::memcpy(&rgb[i], &bits, sizeof bits);
-        } else if (pick == 3) {  // a step of the curve or its neighbour below or above
-            const uint32_t bits = steps[rng() % steps.size()] + (rng() % 3) - 1;
-            std::memcpy(&rgb[i], &bits, sizeof bits);
-        } else {
-            rgb[i] = specials[rng() % (sizeof specials / sizeof specials[0])];
+// What the 8-bit resolve tests encode: three colour planes of a tile (r, g, b) holding random
+// values in and around [0, 1], every bit pattern in [0, 1], bucket starts of the table and their
+// neighbours, the curve's steps and their neighbours, and special values; tile ids of which a
+// quarter are empty; a background; and the frame the tiles are drawn into.
+struct Srgb8Case {
+    std::vector<float> rgb;
+    std::vector<uint32_t> ids;
+    const float *r, *g, *b;
+    const float background[3] = {0.18f, 0.2f, 0.24f};
+    static constexpr int frame_width = 203, frame_height = 140;
+    // A full tile, and edge tiles whose width is not a multiple of any vector length.
+    static constexpr wc::TileRegion tiles[] = {{64, 64, 64, 64}, {192, 128, 11, 12}, {64, 0, 27, 5}, {0, 64, 3, 1}};
+    Srgb8Case() {
+        std::mt19937 rng(23);
+        std::uniform_real_distribution<float> unit(-0.1f, 1.3f);
+        std::uniform_int_distribution<uint32_t> below_one(0, 0x3f800000u);  // every bit pattern in [0, 1]
+        ids.assign(wc::kTilePixels, 0);
+        rgb.assign(3 * size_t(wc::kTilePixels), 0.0f);
+        const float specials[] = {0.0f,
+                                  -0.0f,
+                                  1.0f,
+                                  -1.0f,
+                                  0.0031308f,
+                                  1e-38f,
+                                  1e-45f,
+                                  0.99999994f,
+                                  1.0000001f,
+                                  std::numeric_limits<float>::infinity(),
+                                  -std::numeric_limits<float>::infinity(),
+                                  std::numeric_limits<float>::quiet_NaN()};
+        const std::vector<uint32_t> steps = wc::test::srgb8_steps();  // the curve's 255 steps
+        for (size_t i = 0; i < rgb.size(); ++i) {
+            const uint32_t pick = rng() % 5;
+            if (pick == 0) {
+                rgb[i] = unit(rng);
+            } else if (pick == 1) {
+                const uint32_t bits = below_one(rng);
+                std::memcpy(&rgb[i], &bits, sizeof bits);
+            } else if (pick == 2) {  // next to a bucket's start: where the table's words change
+                const uint32_t bits = (below_one(rng) & ~uint32_t((1u << wc::kSrgb8BucketShift) - 1)) + (rng() % 3) - 1;
+                std::memcpy(&rgb[i], &bits, sizeof bits);
+            } else if (pick == 3) {  // a step of the curve or its neighbour below or above
+                const uint32_t bits = steps[rng() % steps.size()] + (rng() % 3) - 1;
+                std::memcpy(&rgb[i], &bits, sizeof bits);
+            } else {
+                rgb[i] = specials[rng() % (sizeof specials / sizeof specials[0])];
+            }
         }
+        for (int p = 0; p < wc::kTilePixels; ++p) ids[p] = rng() % 4 == 0 ? wc::kNoTriangle : uint32_t(rng() % 50);
+        r = rgb.data();
+        g = r + wc::kTilePixels;
+        b = g + wc::kTilePixels;
     }
-    for (int p = 0; p < wc::kTilePixels; ++p) ids[p] = rng() % 4 == 0 ? wc::kNoTriangle : uint32_t(rng() % 50);
-}
+};
 
 }  // namespace
 
 TEST_CASE("the 8-bit tile resolve gives srgb8_encode_batch's bytes on every target, and nothing else", "[kernels]") {
-    std::vector<float> rgb;
-    std::vector<uint32_t> ids;
-    srgb8_test_planes(rgb, ids);
-    const float* r = rgb.data();
-    const float* g = r + wc::kTilePixels;
-    const float* b = g + wc::kTilePixels;
-    const float background[3] = {0.18f, 0.2f, 0.24f};
-    const int frame_width = 203, frame_height = 140;
+    const Srgb8Case c;
     for (float scale : {1.0f, 0.73f, 2.5f})
-        for (wc::TileRegion tile : {wc::TileRegion{64, 64, 64, 64}, wc::TileRegion{192, 128, 11, 12},
-                                    wc::TileRegion{64, 0, 27, 5}, wc::TileRegion{0, 64, 3, 1}}) {
+        for (const wc::TileRegion& tile : c.tiles) {
             INFO("scale " << scale << " tile at " << tile.x0 << "," << tile.y0 << " size " << tile.width << "x"
                           << tile.height);
             // The definition: the float resolve, then frame_to_srgb8's encoding of each value.
-            std::vector<float> linear(size_t(frame_width) * frame_height * 3, 0.0f);
-            wc::resolve_tile_reference(tile, ids.data(), r, g, b, background, linear.data(), frame_width);
+            std::vector<float> linear(size_t(c.frame_width) * c.frame_height * 3, 0.0f);
+            wc::resolve_tile_reference(tile, c.ids.data(), c.r, c.g, c.b, c.background, linear.data(), c.frame_width);
             std::vector<uint8_t> defined(linear.size());
             wc::srgb8_encode_batch(linear.data(), scale, defined.data(), linear.size());
             std::vector<uint8_t> expected(linear.size(), 77);
-            wc::resolve_tile_srgb8_reference(tile, ids.data(), r, g, b, background, scale, expected.data(),
-                                             frame_width);
+            wc::resolve_tile_srgb8_reference(tile, c.ids.data(), c.r, c.g, c.b, c.background, scale, expected.data(),
+                                             c.frame_width);
             size_t written = 0;
             for (int ly = 0; ly < tile.height; ++ly) {
-                const size_t row = (size_t(tile.y0 + ly) * frame_width + tile.x0) * 3;
+                const size_t row = (size_t(tile.y0 + ly) * c.frame_width + tile.x0) * 3;
                 REQUIRE(std::memcmp(&expected[row], &defined[row], size_t(tile.width) * 3) == 0);
                 for (size_t i = row; i < row + size_t(tile.width) * 3; ++i) written += expected[i] != 77;
             }
@@ -386,32 +390,26 @@ TEST_CASE("the 8-bit tile resolve gives srgb8_encode_batch's bytes on every targ
             REQUIRE(changed == written);
             for_each_target([&](const char*) {
                 std::vector<uint8_t> got(expected.size(), 77);
-                wc::resolve_tile_srgb8_simd(tile, ids.data(), r, g, b, background, scale, got.data(), frame_width);
+                wc::resolve_tile_srgb8_simd(tile, c.ids.data(), c.r, c.g, c.b, c.background, scale, got.data(),
+                                            c.frame_width);
                 REQUIRE(got == expected);
             });
         }
 }
 
 TEST_CASE("the packed 8-bit path gives the 8-bit tile resolve's bytes on every target, and nothing else", "[kernels]") {
-    std::vector<float> rgb;
-    std::vector<uint32_t> ids;
-    srgb8_test_planes(rgb, ids);
-    const float* r = rgb.data();
-    const float* g = r + wc::kTilePixels;
-    const float* b = g + wc::kTilePixels;
-    const float background[3] = {0.18f, 0.2f, 0.24f};
-    const int frame_width = 203, frame_height = 140;
+    const Srgb8Case c;
     const uint32_t sentinel = 0xdeadbeefu;  // not a word: its top byte is set
     for (float scale : {1.0f, 0.73f, 2.5f}) {
         INFO("scale " << scale);
         // The words: each pixel's srgb8_encode_batch bytes. Counts that are not a multiple of any
         // vector length take the masked tail; nothing past the count is written.
         std::vector<uint32_t> words(wc::kTilePixels + 64, sentinel);
-        wc::encode_srgb8_words_reference(r, g, b, scale, wc::kTilePixels, words.data());
+        wc::encode_srgb8_words_reference(c.r, c.g, c.b, scale, wc::kTilePixels, words.data());
         for (int p = 0; p < wc::kTilePixels; ++p) {
-            const float c[3] = {r[p], g[p], b[p]};
+            const float rgb[3] = {c.r[p], c.g[p], c.b[p]};
             uint8_t bytes[3];
-            wc::srgb8_encode_batch(c, scale, bytes, 3);
+            wc::srgb8_encode_batch(rgb, scale, bytes, 3);
             REQUIRE(words[size_t(p)] == (uint32_t(bytes[0]) | uint32_t(bytes[1]) << 8 | uint32_t(bytes[2]) << 16));
         }
         REQUIRE(words[wc::kTilePixels] == sentinel);
@@ -419,27 +417,27 @@ TEST_CASE("the packed 8-bit path gives the 8-bit tile resolve's bytes on every t
             for (uint32_t n : {uint32_t(wc::kTilePixels), 1u, 3u, 15u, 17u, 33u, 4093u}) {
                 INFO("count " << n);
                 std::vector<uint32_t> got(wc::kTilePixels + 64, sentinel);
-                wc::encode_srgb8_words_simd(r, g, b, scale, n, got.data());
+                wc::encode_srgb8_words_simd(c.r, c.g, c.b, scale, n, got.data());
                 REQUIRE(std::equal(got.begin(), got.begin() + n, words.begin()));
                 REQUIRE(std::all_of(got.begin() + n, got.end(), [&](uint32_t w) { return w == sentinel; }));
             }
         });
         uint8_t back[3];
-        wc::srgb8_encode_batch(background, scale, back, 3);
+        wc::srgb8_encode_batch(c.background, scale, back, 3);
         const uint32_t background_word = wc::pack_srgb8(back);
-        for (wc::TileRegion tile : {wc::TileRegion{64, 64, 64, 64}, wc::TileRegion{192, 128, 11, 12},
-                                    wc::TileRegion{64, 0, 27, 5}, wc::TileRegion{0, 64, 3, 1}}) {
+        for (const wc::TileRegion& tile : c.tiles) {
             INFO("tile at " << tile.x0 << "," << tile.y0 << " size " << tile.width << "x" << tile.height);
-            std::vector<uint8_t> expected(size_t(frame_width) * frame_height * 3, 77);
-            wc::resolve_tile_srgb8_reference(tile, ids.data(), r, g, b, background, scale, expected.data(),
-                                             frame_width);
+            std::vector<uint8_t> expected(size_t(c.frame_width) * c.frame_height * 3, 77);
+            wc::resolve_tile_srgb8_reference(tile, c.ids.data(), c.r, c.g, c.b, c.background, scale, expected.data(),
+                                             c.frame_width);
             std::vector<uint8_t> packed(expected.size(), 77);
-            wc::resolve_tile_packed_reference(tile, ids.data(), words.data(), background_word, packed.data(),
-                                              frame_width);
+            wc::resolve_tile_packed_reference(tile, c.ids.data(), words.data(), background_word, packed.data(),
+                                              c.frame_width);
             REQUIRE(packed == expected);
             for_each_target([&](const char*) {
                 std::vector<uint8_t> got(expected.size(), 77);
-                wc::resolve_tile_packed_simd(tile, ids.data(), words.data(), background_word, got.data(), frame_width);
+                wc::resolve_tile_packed_simd(tile, c.ids.data(), words.data(), background_word, got.data(),
+                                             c.frame_width);
                 REQUIRE(got == expected);
             });
         }
