@@ -441,25 +441,35 @@ HWY_INLINE void ResolveRowVector(DF df, const uint32_t* ids, const float* r, con
                           hn::IfThenElse(empty, hn::Set(df, background[2]), LoadTileRow(df, b, p)), df, out);
 }
 
-// One interleaved store per vector into each framebuffer row: 16 pixels (two blocks' rows) where
-// vectors hold 16 floats, then 8 or fewer, then single pixels for the row's tail.
-void ResolveTile(const TileRegion& tile, const uint32_t* ids, const float* r, const float* g, const float* b,
-                 const float background[3], float* frame_rgb, int frame_width) {
-    const hn::CappedTag<float, 16> d16;  // 16 lanes on AVX-512 and on SVE of 512 bits or more
-    const hn::CappedTag<float, 8> d8;
+// The tile resolves' walk over the rows of a framebuffer `frame_width` pixels wide, 3 values
+// a pixel: one interleaved store per vector into each row, 16 pixels (two blocks' rows) where
+// vectors hold 16 lanes of `Lane`, then 8 or fewer, then single pixels for the row's tail.
+// vector(d, p, out) resolves the vector of tile pixels from index p, pixel(p, out) one pixel.
+template <typename Lane, typename T, class Vector, class Pixel>
+HWY_INLINE void ResolveRows(const TileRegion& tile, T* frame, int frame_width, const Vector& vector,
+                            const Pixel& pixel) {
+    const hn::CappedTag<Lane, 16> d16;  // 16 lanes on AVX-512 and on SVE of 512 bits or more
+    const hn::CappedTag<Lane, 8> d8;
     const int N = int(hn::Lanes(d8));
     for (int ly = 0; ly < tile.height; ++ly) {
-        float* row = frame_rgb + (size_t(tile.y0 + ly) * size_t(frame_width) + size_t(tile.x0)) * 3;
+        T* row = frame + (size_t(tile.y0 + ly) * size_t(frame_width) + size_t(tile.x0)) * 3;
         int lx = 0;
         // MaxLanes is a bound: SVE's vectors may hold fewer lanes at run time (4 at 128 bits).
-        if constexpr (hn::MaxLanes(hn::CappedTag<float, 16>()) == 16)
+        if constexpr (hn::MaxLanes(hn::CappedTag<Lane, 16>()) == 16)
             for (; hn::Lanes(d16) == 16 && lx + 16 <= tile.width; lx += 16)  // lx a multiple of 16: two whole blocks
-                ResolveRowVector(d16, ids, r, g, b, tile_pixel_index(lx, ly), background, row + 3 * lx);
-        for (; lx + N <= tile.width; lx += N)
-            ResolveRowVector(d8, ids, r, g, b, tile_pixel_index(lx, ly), background, row + 3 * lx);
-        for (; lx < tile.width; ++lx)
-            detail::resolve_pixel(ids, r, g, b, tile_pixel_index(lx, ly), background, row + 3 * lx);
+                vector(d16, tile_pixel_index(lx, ly), row + 3 * lx);
+        for (; lx + N <= tile.width; lx += N) vector(d8, tile_pixel_index(lx, ly), row + 3 * lx);
+        for (; lx < tile.width; ++lx) pixel(tile_pixel_index(lx, ly), row + 3 * lx);
     }
+}
+
+// The float framebuffer's resolve: ResolveRowVector over the rows.
+void ResolveTile(const TileRegion& tile, const uint32_t* ids, const float* r, const float* g, const float* b,
+                 const float background[3], float* frame_rgb, int frame_width) {
+    ResolveRows<float>(
+        tile, frame_rgb, frame_width,
+        [&](auto d, int p, float* out) { ResolveRowVector(d, ids, r, g, b, p, background, out); },
+        [&](int p, float* out) { detail::resolve_pixel(ids, r, g, b, p, background, out); });
 }
 
 // 8-bit sRGB of x, the lanes of srgb8_encode_batch: one gather of the bucket words
@@ -503,22 +513,11 @@ HWY_INLINE void ResolveRowVectorSrgb8(DF df, const uint32_t* ids, const float* r
 // ResolveTile's row walk with the 8-bit encoding.
 void ResolveTileSrgb8(const TileRegion& tile, const uint32_t* ids, const float* r, const float* g, const float* b,
                       const float background[3], float scale, uint8_t* frame_srgb8, int frame_width) {
-    const hn::CappedTag<float, 16> d16;
-    const hn::CappedTag<float, 8> d8;
-    const int N = int(hn::Lanes(d8));
     const int32_t* words = srgb8_bucket_words();
-    for (int ly = 0; ly < tile.height; ++ly) {
-        uint8_t* row = frame_srgb8 + (size_t(tile.y0 + ly) * size_t(frame_width) + size_t(tile.x0)) * 3;
-        int lx = 0;
-        if constexpr (hn::MaxLanes(hn::CappedTag<float, 16>()) == 16)  // and Lanes 16: see ResolveTile
-            for (; hn::Lanes(d16) == 16 && lx + 16 <= tile.width; lx += 16)
-                ResolveRowVectorSrgb8(d16, ids, r, g, b, tile_pixel_index(lx, ly), background, scale, words,
-                                      row + 3 * lx);
-        for (; lx + N <= tile.width; lx += N)
-            ResolveRowVectorSrgb8(d8, ids, r, g, b, tile_pixel_index(lx, ly), background, scale, words, row + 3 * lx);
-        for (; lx < tile.width; ++lx)
-            detail::resolve_pixel_srgb8(ids, r, g, b, tile_pixel_index(lx, ly), background, scale, row + 3 * lx);
-    }
+    ResolveRows<float>(
+        tile, frame_srgb8, frame_width,
+        [&](auto d, int p, uint8_t* out) { ResolveRowVectorSrgb8(d, ids, r, g, b, p, background, scale, words, out); },
+        [&](int p, uint8_t* out) { detail::resolve_pixel_srgb8(ids, r, g, b, p, background, scale, out); });
 }
 
 // MarkVisible's reference loop over a vector of pixels whose ids are not all one.
@@ -582,23 +581,13 @@ HWY_INLINE void ResolveRowVectorPacked(DI di, const uint32_t* ids, const uint32_
                           hn::DemoteTo(d8, hn::ShiftRight<16>(w)), d8, out);
 }
 
-// ResolveTileSrgb8's row walk over the tile's packed words.
+// ResolveTile's row walk over the tile's packed words.
 void ResolveTilePacked(const TileRegion& tile, const uint32_t* ids, const uint32_t* words, uint32_t background,
                        uint8_t* frame_srgb8, int frame_width) {
-    const hn::CappedTag<int32_t, 16> d16;
-    const hn::CappedTag<int32_t, 8> d8;
-    const int N = int(hn::Lanes(d8));
-    for (int ly = 0; ly < tile.height; ++ly) {
-        uint8_t* row = frame_srgb8 + (size_t(tile.y0 + ly) * size_t(frame_width) + size_t(tile.x0)) * 3;
-        int lx = 0;
-        if constexpr (hn::MaxLanes(hn::CappedTag<int32_t, 16>()) == 16)  // and Lanes 16: see ResolveTile
-            for (; hn::Lanes(d16) == 16 && lx + 16 <= tile.width; lx += 16)
-                ResolveRowVectorPacked(d16, ids, words, tile_pixel_index(lx, ly), background, row + 3 * lx);
-        for (; lx + N <= tile.width; lx += N)
-            ResolveRowVectorPacked(d8, ids, words, tile_pixel_index(lx, ly), background, row + 3 * lx);
-        for (; lx < tile.width; ++lx)
-            detail::resolve_pixel_packed(ids, words, tile_pixel_index(lx, ly), background, row + 3 * lx);
-    }
+    ResolveRows<int32_t>(
+        tile, frame_srgb8, frame_width,
+        [&](auto d, int p, uint8_t* out) { ResolveRowVectorPacked(d, ids, words, p, background, out); },
+        [&](int p, uint8_t* out) { detail::resolve_pixel_packed(ids, words, p, background, out); });
 }
 
 }  // namespace HWY_NAMESPACE

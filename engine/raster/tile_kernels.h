@@ -146,7 +146,6 @@ void resolve_tile_packed_simd(const TileRegion& tile, const uint32_t* ids, const
                               uint8_t* frame_srgb8, int frame_width);
 
 namespace detail {
-// Tile-local boundsnamespace detail {
 // Tile-local bounds of a triangle (inclusive); empty when lx0 > lx1 or ly0 > ly1.
 struct LocalBounds {
     int lx0, ly0, lx1, ly1;
