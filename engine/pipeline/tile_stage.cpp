@@ -146,14 +146,15 @@ void Renderer::Impl::gather_visible(TileScratch& s, const TileRegion& region, co
 void Renderer::Impl::resolve_tile(TileScratch& s, const TileRegion& region, Frame& frame) {
     const auto start = Clock::now();
     const float background[3] = {lighting.ambient_radiance.r, lighting.ambient_radiance.g, lighting.ambient_radiance.b};
-    if (s.packed) {
-        uint8_t bytes[3];
-        srgb8_encode_batch(background, frame.exposure, bytes, 3);
-        tile->resolve_tile_packed(region, s.ids, s.words, pack_srgb8(bytes), frame.srgb8.data(), settings.width);
-        s.counters.framebuffer_bytes += uint64_t(region.width) * region.height * 3;
-    } else if (settings.output == FrameOutput::Srgb8) {
-        tile->resolve_tile_srgb8(region, s.ids, s.color_r, s.color_g, s.color_b, background, frame.exposure,
-                                 frame.srgb8.data(), settings.width);
+    if (settings.output == FrameOutput::Srgb8) {
+        if (s.packed) {
+            uint8_t bytes[3];
+            srgb8_encode_batch(background, frame.exposure, bytes, 3);
+            tile->resolve_tile_packed(region, s.ids, s.words, pack_srgb8(bytes), frame.srgb8.data(), settings.width);
+        } else {
+            tile->resolve_tile_srgb8(region, s.ids, s.color_r, s.color_g, s.color_b, background, frame.exposure,
+                                     frame.srgb8.data(), settings.width);
+        }
         s.counters.framebuffer_bytes += uint64_t(region.width) * region.height * 3;
     } else {
         tile->resolve_tile(region, s.ids, s.color_r, s.color_g, s.color_b, background, frame.rgb.data(),
